@@ -1,0 +1,5 @@
+"""Allow ``python -m racas``."""
+
+from racas.cli.main import main
+
+main()

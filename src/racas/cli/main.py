@@ -1,0 +1,3 @@
+"""CLI."""
+def main():
+    raise SystemExit("not yet")

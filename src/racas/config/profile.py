@@ -1,0 +1,309 @@
+"""The robot profile: a folder with a description, action definitions, cameras and adapter settings.
+
+Layout (file names are the defaults; ``profile.yaml`` may point elsewhere)::
+
+    my_robot/
+      profile.yaml   # name, cameras, adapter settings, safe action, prompt overrides
+      robot.md       # natural-language robot description (the paper's D)
+      actions.json   # action definitions (the paper's A), typed and bounded parameters
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from racas.config.loading import load, parse, read_data
+from racas.errors import ConfigError
+
+NAME_RE = r"^[a-z][a-z0-9_]*$"
+PROMPT_NAMES = (
+    "controller_system",
+    "controller_query",
+    "controller_action",
+    "controller_retry",
+    "monitor_system",
+    "monitor_query",
+    "monitor_merge",
+    "curator_system",
+    "curator_update",
+    "curator_compress",
+)
+
+
+class Strict(BaseModel):
+    """Base for file formats: unknown keys are errors, not silently ignored."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+class ParameterDef(Strict):
+    """One typed action parameter with bounds and a default."""
+
+    type: Literal["number", "integer", "boolean", "string"]
+    description: str = ""
+    unit: str | None = None
+    minimum: float | None = None
+    maximum: float | None = None
+    enum: list[str] | None = Field(default=None, description="allowed values of a string parameter")
+    default: float | int | bool | str | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> ParameterDef:
+        numeric = self.type in ("number", "integer")
+        if not numeric and (self.minimum is not None or self.maximum is not None):
+            raise ValueError(f"minimum/maximum only apply to numbers, not type '{self.type}'")
+        if self.enum is not None and self.type != "string":
+            raise ValueError("enum only applies to type 'string'")
+        if numeric and self.minimum is not None and self.maximum is not None:
+            if self.minimum > self.maximum:
+                raise ValueError(f"minimum {self.minimum} is above maximum {self.maximum}")
+        if self.default is not None:
+            problem = self.check_value(self.default)
+            if problem:
+                raise ValueError(f"default {self.default!r}: {problem}")
+        return self
+
+    def check_value(self, value: Any) -> str | None:
+        """Return why ``value`` is not acceptable, or None when it is."""
+        if self.type == "boolean":
+            return None if isinstance(value, bool) else f"expected true or false, found {value!r}"
+        if self.type == "string":
+            if not isinstance(value, str):
+                return f"expected a string, found {value!r}"
+            if self.enum is not None and value not in self.enum:
+                return f"expected one of {self.enum}, found {value!r}"
+            return None
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return f"expected a {self.type}, found {value!r}"
+        if self.type == "integer" and float(value) != int(value):
+            return f"expected an integer, found {value!r}"
+        if self.minimum is not None and value < self.minimum:
+            return f"expected at least {self.minimum:g}, found {value!r}"
+        if self.maximum is not None and value > self.maximum:
+            return f"expected at most {self.maximum:g}, found {value!r}"
+        return None
+
+    def json_schema(self) -> dict[str, Any]:
+        schema: dict[str, Any] = {"type": self.type}
+        if self.description or self.unit:
+            schema["description"] = " ".join(
+                p for p in (self.description, f"({self.unit})" if self.unit else "") if p
+            )
+        if self.minimum is not None:
+            schema["minimum"] = self.minimum
+        if self.maximum is not None:
+            schema["maximum"] = self.maximum
+        if self.enum is not None:
+            schema["enum"] = list(self.enum)
+        return schema
+
+
+class ActionDef(Strict):
+    """One admissible action: what the Controller may choose and the adapter may execute."""
+
+    name: str = Field(pattern=NAME_RE, description="identifier, lower_snake_case")
+    description: str = Field(min_length=1)
+    parameters: dict[str, ParameterDef] = Field(default_factory=dict)
+    max_duration_s: float | None = Field(
+        default=None, gt=0, description="safety cap on how long one execution may last"
+    )
+
+    @field_validator("parameters")
+    @classmethod
+    def _param_names(cls, value: dict[str, ParameterDef]) -> dict[str, ParameterDef]:
+        for key in value:
+            if not re.match(NAME_RE, key):
+                raise ValueError(f"parameter name {key!r} must match {NAME_RE}")
+        return value
+
+    def describe(self) -> str:
+        """A one-line text form for prompts."""
+        if not self.parameters:
+            return f"- {self.name}: {self.description}"
+        params = []
+        for pname, p in self.parameters.items():
+            bits = [p.type]
+            if p.minimum is not None or p.maximum is not None:
+                bits.append(f"{p.minimum if p.minimum is not None else '-inf'}..{p.maximum if p.maximum is not None else 'inf'}")
+            if p.unit:
+                bits.append(p.unit)
+            if p.enum:
+                bits.append("one of " + "/".join(p.enum))
+            if p.default is not None:
+                bits.append(f"default {p.default}")
+            params.append(f"{pname} ({', '.join(bits)}){': ' + p.description if p.description else ''}")
+        return f"- {self.name}: {self.description} Parameters: " + "; ".join(params)
+
+
+class ActionsFile(Strict):
+    """``actions.json``: the list of action definitions."""
+
+    actions: list[ActionDef] = Field(min_length=1)
+
+    @field_validator("actions")
+    @classmethod
+    def _unique(cls, value: list[ActionDef]) -> list[ActionDef]:
+        seen: set[str] = set()
+        for action in value:
+            if action.name in seen:
+                raise ValueError(f"action name {action.name!r} is defined twice")
+            seen.add(action.name)
+        return value
+
+
+class CropBox(Strict):
+    x: int = Field(ge=0)
+    y: int = Field(ge=0)
+    width: int = Field(gt=0)
+    height: int = Field(gt=0)
+
+
+class CameraDef(Strict):
+    """One camera: a Monitor is created for each."""
+
+    name: str = Field(pattern=NAME_RE)
+    description: str = Field(default="", description="where it points, for the prompts")
+    resolution: tuple[int, int] = Field(description="native [width, height] in pixels")
+    source: str | None = Field(default=None, description="adapter-specific id: MJCF camera, topic, URL")
+    crop: CropBox | None = None
+    resize: tuple[int, int] | None = Field(default=None, description="[width, height] after crop")
+    upscale: Literal["lanczos", "swin2sr"] | None = Field(
+        default=None, description="interpolation used when resize enlarges the image"
+    )
+    jpeg_quality: int = Field(default=85, ge=10, le=100)
+    settings: dict[str, Any] = Field(default_factory=dict, description="adapter-specific options")
+
+    @model_validator(mode="after")
+    def _crop_inside(self) -> CameraDef:
+        width, height = self.resolution
+        if width <= 0 or height <= 0:
+            raise ValueError(f"resolution must be positive, found {list(self.resolution)}")
+        if self.crop is not None:
+            c = self.crop
+            if c.x + c.width > width or c.y + c.height > height:
+                raise ValueError(
+                    f"crop {c.width}x{c.height}+{c.x}+{c.y} does not fit in {width}x{height}"
+                )
+        return self
+
+    @property
+    def output_size(self) -> tuple[int, int]:
+        if self.resize:
+            return self.resize
+        if self.crop:
+            return (self.crop.width, self.crop.height)
+        return self.resolution
+
+
+class AdapterSettings(BaseModel):
+    """``adapter:`` in profile.yaml. ``type`` picks the adapter; the rest is its own settings."""
+
+    model_config = ConfigDict(extra="allow")
+
+    type: str = Field(description="registered adapter name, e.g. fake, mujoco, gymnasium, ros2, mavlink")
+    real_hardware: bool = Field(
+        default=False, description="true when this adapter drives physical hardware"
+    )
+
+    @property
+    def options(self) -> dict[str, Any]:
+        return dict(self.model_extra or {})
+
+
+class ProfileFile(Strict):
+    """``profile.yaml``."""
+
+    name: str = Field(pattern=NAME_RE)
+    description_file: str = "robot.md"
+    actions_file: str = "actions.json"
+    cameras: list[CameraDef] = Field(min_length=1)
+    adapter: AdapterSettings
+    safe_action: str | None = Field(
+        default=None, description="action taken when the Controller fails twice; null = stop only"
+    )
+    prompts: dict[str, str] = Field(
+        default_factory=dict, description="template name -> file (relative to the profile)"
+    )
+
+    @field_validator("cameras")
+    @classmethod
+    def _unique_cameras(cls, value: list[CameraDef]) -> list[CameraDef]:
+        names = [c.name for c in value]
+        dupes = sorted({n for n in names if names.count(n) > 1})
+        if dupes:
+            raise ValueError(f"camera names must be unique; repeated: {dupes}")
+        return value
+
+    @field_validator("prompts")
+    @classmethod
+    def _known_prompts(cls, value: dict[str, str]) -> dict[str, str]:
+        unknown = sorted(set(value) - set(PROMPT_NAMES))
+        if unknown:
+            raise ValueError(f"unknown prompt template(s) {unknown}; expected any of {list(PROMPT_NAMES)}")
+        return value
+
+
+class RobotProfile(BaseModel):
+    """A loaded, validated profile: everything robot-specific racas knows."""
+
+    root: Path
+    name: str
+    description: str
+    actions: list[ActionDef]
+    cameras: list[CameraDef]
+    adapter: AdapterSettings
+    safe_action: str | None
+    prompt_overrides: dict[str, str] = Field(default_factory=dict, description="name -> template text")
+
+    def action(self, name: str) -> ActionDef | None:
+        return next((a for a in self.actions if a.name == name), None)
+
+    @property
+    def action_names(self) -> list[str]:
+        return [a.name for a in self.actions]
+
+
+def load_profile(folder: Path | str) -> RobotProfile:
+    """Load a profile folder (or the path of its ``profile.yaml``)."""
+    folder = Path(folder)
+    if folder.is_file():
+        folder = folder.parent
+    if not folder.is_dir():
+        raise ConfigError(str(folder), ["profile folder not found; expected a folder with profile.yaml"])
+    spec_path = folder / "profile.yaml"
+    spec = load(ProfileFile, spec_path)
+
+    desc_path = folder / spec.description_file
+    if not desc_path.is_file():
+        raise ConfigError(str(spec_path), [f"description_file: {spec.description_file!r} not found in {folder}; expected the robot description (markdown)"])
+    description = desc_path.read_text(encoding="utf-8").strip()
+    if not description:
+        raise ConfigError(str(desc_path), ["(top level): empty; expected a natural-language description of the robot"])
+
+    actions_path = folder / spec.actions_file
+    actions = parse(ActionsFile, read_data(actions_path), actions_path).actions
+    names = [a.name for a in actions]
+    if spec.safe_action is not None and spec.safe_action not in names:
+        raise ConfigError(str(spec_path), [f"safe_action: {spec.safe_action!r} is not an action; expected one of {names} or null"])
+
+    overrides = {}
+    for key, rel in spec.prompts.items():
+        path = folder / rel
+        if not path.is_file():
+            raise ConfigError(str(spec_path), [f"prompts.{key}: file {rel!r} not found in {folder}"])
+        overrides[key] = path.read_text(encoding="utf-8")
+
+    return RobotProfile(
+        root=folder.resolve(),
+        name=spec.name,
+        description=description,
+        actions=actions,
+        cameras=spec.cameras,
+        adapter=spec.adapter,
+        safe_action=spec.safe_action,
+        prompt_overrides=overrides,
+    )

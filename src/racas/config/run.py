@@ -1,0 +1,153 @@
+"""The run file: which profile and task, which model for each role, memory and output."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, Field, field_validator, model_validator
+
+from racas.config.loading import load, parse
+from racas.config.profile import RobotProfile, Strict, load_profile
+from racas.config.task import TaskSpec, load_task
+from racas.errors import ConfigError
+
+ROLES = ("controller", "monitor", "curator")
+
+
+class ImageOptions(Strict):
+    max_side: int = Field(default=1024, ge=32, description="longest side sent to a VLM, pixels")
+    detail: Literal["auto", "low", "high"] = "auto"
+    jpeg_quality: int = Field(default=85, ge=10, le=100)
+
+
+class Price(Strict):
+    input_per_mtok: float = Field(ge=0, description="USD per million prompt tokens")
+    output_per_mtok: float = Field(ge=0, description="USD per million completion tokens")
+
+
+class ModelSpec(Strict):
+    """One role's model. Shorthand in files: ``"provider:model"``, e.g. ``openai:gpt-4.1-mini``."""
+
+    provider: str = Field(description="registered provider: openai, scripted, local, oracle, ...")
+    model: str = ""
+    base_url: str | None = Field(default=None, description="OpenAI-compatible endpoint")
+    api_key_env: str = Field(default="OPENAI_API_KEY", description="environment variable with the key")
+    temperature: float | None = Field(default=None, ge=0, le=2)
+    max_tokens: int = Field(default=1024, ge=1)
+    timeout_s: float = Field(default=60.0, gt=0)
+    max_retries: int = Field(default=3, ge=0, le=10)
+    structured_output: Literal["auto", "json_schema", "json_object", "tools", "prompt"] = "auto"
+    image: ImageOptions = Field(default_factory=ImageOptions)
+    options: dict[str, Any] = Field(default_factory=dict, description="provider-specific settings")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _shorthand(cls, value: Any) -> Any:
+        if isinstance(value, str):
+            provider, _, model = value.partition(":")
+            return {"provider": provider, "model": model}
+        return value
+
+    @property
+    def label(self) -> str:
+        return f"{self.provider}:{self.model}" if self.model else self.provider
+
+
+class Models(Strict):
+    controller: ModelSpec
+    monitor: ModelSpec
+    curator: ModelSpec | None = Field(default=None, description="defaults to the controller's model")
+
+    def for_role(self, role: str) -> ModelSpec:
+        spec = getattr(self, role)
+        return spec if spec is not None else self.controller
+
+
+class MemoryConfig(Strict):
+    mode: Literal["curated", "append", "none"] = "curated"
+    budget_tokens: int = Field(default=1500, ge=50, description="hard cap on the memory's size")
+    initial: str = "Unknown environment."
+    persist: str | None = Field(
+        default=None, description="file that keeps memory across episodes (relative to the run file)"
+    )
+
+
+class RunFile(Strict):
+    """``run.yaml``."""
+
+    profile: str = Field(description="profile folder, relative to this file")
+    task: str = Field(description="task file, relative to this file")
+    models: Models
+    memory: MemoryConfig = Field(default_factory=MemoryConfig)
+    output: str = Field(default="runs", description="folder that receives run folders")
+    seed: int = 0
+    self_consistency: int = Field(default=1, ge=1, le=9, description="answers per camera, merged")
+    history_length: int = Field(default=20, ge=0, description="past actions shown to the Controller")
+    step_timeout_s: float = Field(default=300.0, gt=0, description="deadline for one whole step")
+    prices: dict[str, Price] = Field(default_factory=dict, description="model name -> price")
+    real: bool = Field(default=False, description="explicit opt-in to drive real hardware")
+
+    @field_validator("profile", "task")
+    @classmethod
+    def _not_empty(cls, value: str) -> str:
+        if not value.strip():
+            raise ValueError("expected a path")
+        return value
+
+
+class RunConfig(BaseModel):
+    """A resolved run: the run file plus the loaded profile and task."""
+
+    path: Path | None
+    run: RunFile
+    profile: RobotProfile
+    task: TaskSpec
+    output_dir: Path
+    memory_file: Path | None
+
+    def resolved_dict(self) -> dict[str, Any]:
+        """What goes into the run record (no secrets: keys live only in the environment)."""
+        return {
+            "run_file": str(self.path) if self.path else None,
+            "run": self.run.model_dump(mode="json"),
+            "profile": self.profile.model_dump(mode="json", exclude={"prompt_overrides"}),
+            "prompt_overrides": sorted(self.profile.prompt_overrides),
+            "task": self.task.model_dump(mode="json"),
+        }
+
+
+def resolve(run: RunFile, base: Path, path: Path | None = None) -> RunConfig:
+    profile = load_profile(base / run.profile)
+    task = load_task(base / run.task)
+    if profile.adapter.real_hardware and not run.real:
+        raise ConfigError(
+            str(path or base),
+            [f"real: profile {profile.name!r} drives real hardware; expected an explicit opt-in "
+             "(set 'real: true' in the run file or pass --real)"],
+        )
+    if "task_complete" in profile.action_names and task.allow_task_complete:
+        raise ConfigError(str(base / run.task), ["allow_task_complete: the profile already defines task_complete; expected false"])
+    memory_file = (base / run.memory.persist) if run.memory.persist else None
+    return RunConfig(
+        path=path, run=run, profile=profile, task=task,
+        output_dir=(base / run.output), memory_file=memory_file,
+    )
+
+
+def load_run(path: Path | str, overrides: dict[str, Any] | None = None) -> RunConfig:
+    """Load a run file, apply CLI overrides (dotted keys), load its profile and task."""
+    from racas.config.loading import read_data
+
+    path = Path(path)
+    data = read_data(path) or {}
+    if not isinstance(data, dict):
+        raise ConfigError(str(path), [f"(top level): expected a mapping, found {type(data).__name__}"])
+    for dotted, value in (overrides or {}).items():
+        target = data
+        *parents, leaf = dotted.split(".")
+        for key in parents:
+            target = target.setdefault(key, {})
+        target[leaf] = value
+    run = parse(RunFile, data, path)
+    return resolve(run, path.parent, path)

@@ -1,0 +1,31 @@
+"""Model providers: one async interface, many endpoints, found by name in a registry."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from racas.models.base import Message, ModelProvider, ModelReply, Usage, estimate_tokens
+from racas.registry import Registry
+
+if TYPE_CHECKING:
+    from racas.config.run import ModelSpec
+
+providers = Registry(
+    "Provider",
+    "racas.providers",
+    {
+        "scripted": "racas.models.scripted:ScriptedProvider",
+        "openai": "racas.models.openai_provider:OpenAIProvider",
+        "oracle": "racas.models.oracle:OracleProvider",
+    },
+)
+
+
+def create_provider(spec: ModelSpec, where: str = "") -> ModelProvider:
+    """Build the provider a ModelSpec names."""
+    cls = providers.get(spec.provider, where)
+    return cls(spec)
+
+
+__all__ = ["Message", "ModelProvider", "ModelReply", "Usage", "create_provider",
+           "estimate_tokens", "providers"]

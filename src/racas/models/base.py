@@ -1,0 +1,82 @@
+"""The model interface every provider implements: messages (+ images) in, text or object out."""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Literal
+
+if TYPE_CHECKING:
+    from racas.config.run import ModelSpec
+    from racas.robots.base import Frame
+
+
+@dataclass
+class Message:
+    """One chat message. ``images`` are camera frames (a provider encodes ``frame.image``)."""
+
+    role: Literal["system", "user", "assistant"]
+    text: str
+    images: list[Frame] = field(default_factory=list)
+
+
+@dataclass
+class Usage:
+    prompt_tokens: int = 0
+    completion_tokens: int = 0
+
+    def __add__(self, other: Usage) -> Usage:
+        return Usage(self.prompt_tokens + other.prompt_tokens,
+                     self.completion_tokens + other.completion_tokens)
+
+
+@dataclass
+class ModelReply:
+    """What a provider returns.
+
+    ``data`` is the parsed JSON object when a schema was requested and the reply parsed
+    (it is *not* yet validated against racas's own rules: the caller does that), else None.
+    """
+
+    text: str
+    usage: Usage
+    latency_s: float
+    model: str
+    data: Any = None
+    mode: str = "text"  # how structured output was obtained: json_schema, json_object, tools, prompt
+
+
+def estimate_tokens(text: str) -> int:
+    """Tokenizer-free estimate used for budgets: one token per 4 characters, rounded up.
+
+    It overestimates English for GPT-style tokenizers slightly, which is the safe side
+    for a budget. Providers report real counts where the server gives them.
+    """
+    return math.ceil(len(text) / 4) if text else 0
+
+
+class ModelProvider(ABC):
+    """A model endpoint for one role.
+
+    Subclasses implement :meth:`complete`. They must be safe to call concurrently from one
+    event loop (the Monitors run in parallel), must never log or return API keys, and raise
+    :class:`racas.errors.ModelError` when the endpoint stays unreachable after retries.
+    """
+
+    def __init__(self, spec: ModelSpec):
+        self.spec = spec
+
+    @abstractmethod
+    async def complete(
+        self,
+        messages: list[Message],
+        *,
+        schema: dict[str, Any] | None = None,
+        schema_name: str = "reply",
+    ) -> ModelReply:
+        """Answer ``messages``. With ``schema`` (a JSON Schema), try to return a matching
+        object in ``ModelReply.data``; text-only otherwise."""
+
+    async def aclose(self) -> None:  # noqa: B027 - optional hook
+        """Release connections or loaded weights."""
