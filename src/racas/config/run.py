@@ -82,6 +82,8 @@ class RunFile(Strict):
     memory: MemoryConfig = Field(default_factory=MemoryConfig)
     output: str = Field(default="runs", description="folder that receives run folders")
     seed: int = 0
+    policy: Literal["racas", "random"] = Field(
+        default="racas", description="random: uniform over the actions, no model calls (baseline)")
     self_consistency: int = Field(default=1, ge=1, le=9, description="answers per camera, merged")
     history_length: int = Field(default=20, ge=0, description="past actions shown to the Controller")
     step_timeout_s: float = Field(default=300.0, gt=0, description="deadline for one whole step")

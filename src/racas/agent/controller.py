@@ -1,0 +1,106 @@
+"""The Controller: writes the visual query, then picks exactly one validated action."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from racas.agent.actions import action_schema, validate_choice
+from racas.agent.calls import CallLog
+from racas.agent.prompts import Prompts
+from racas.agent.records import Decision, Observation
+from racas.config.profile import ActionDef, RobotProfile
+from racas.config.task import TaskSpec
+from racas.errors import ModelReplyError
+from racas.models.base import Message, ModelProvider
+from racas.robots.base import ActionCall
+
+
+@dataclass
+class StepContext:
+    """The six parts of the Controller's system prompt that change per step."""
+
+    step: int
+    memory: str
+    proprioception: str
+    history: list[str] = field(default_factory=list)
+
+
+def quote_observation(obs: Observation) -> str:
+    """Wrap an answer as data; a camera cannot close the tag and speak as the system."""
+    body = obs.answer.replace("</observation", "</ observation").replace("<observation", "< observation")
+    return f'<observation camera="{obs.camera}">\n{body}\n</observation>'
+
+
+class Controller:
+    def __init__(self, provider: ModelProvider, profile: RobotProfile, task: TaskSpec,
+                 actions: list[ActionDef], prompts: Prompts, calls: CallLog,
+                 safe_action: str | None):
+        self.provider, self.profile, self.task = provider, profile, task
+        self.actions, self.prompts, self.calls = actions, prompts, calls
+        self.safe_action = safe_action
+        self.schema = action_schema(actions)
+
+    def system_prompt(self, ctx: StepContext) -> str:
+        cams = "\n".join(f"- {c.name}: {c.description or 'camera'} ({c.output_size[0]}x{c.output_size[1]} px)"
+                         for c in self.profile.cameras)
+        history = "\n".join(ctx.history) if ctx.history else "(none yet)"
+        context = f"\n# Environment context\n{self.task.context}\n" if self.task.context else ""
+        return self.prompts.render(
+            "controller_system", robot_description=self.profile.description, cameras=cams,
+            actions="\n".join(a.describe() for a in self.actions), task=self.task.text,
+            success=self.task.success.description, context=context, memory=ctx.memory,
+            proprioception=ctx.proprioception or "(not available)", history=history,
+        )
+
+    async def write_query(self, ctx: StepContext) -> tuple[str, list[Message]]:
+        messages = [
+            Message("system", self.system_prompt(ctx)),
+            Message("user", self.prompts.render(
+                "controller_query", step=ctx.step,
+                camera_names=", ".join(c.name for c in self.profile.cameras))),
+        ]
+        reply = await self.calls.call(self.provider, "controller", "query", messages)
+        query = reply.text.strip() or "Describe what you see, and whether the target is visible."
+        return query, messages + [Message("assistant", query)]
+
+    async def choose_action(self, conversation: list[Message],
+                            observations: list[Observation]) -> tuple[Decision, ActionCall | None]:
+        """Return the decision and the action to execute (None = stop only)."""
+        names = ", ".join(a.name for a in self.actions)
+        messages = conversation + [Message("user", self.prompts.render(
+            "controller_action", observations="\n\n".join(quote_observation(o) for o in observations),
+            action_names=names))]
+        errors: list[str] = []
+        for attempt in (1, 2):
+            purpose = "action" if attempt == 1 else "action_retry"
+            reply = await self.calls.call(self.provider, "controller", purpose, messages,
+                                          schema=self.schema)
+            try:
+                data = reply.data
+                if data is None:
+                    raise ModelReplyError(f"reply: expected a JSON object, found {reply.text[:120]!r}")
+                reasoning, action = validate_choice(data, self.actions)
+                return Decision(reasoning=reasoning, action=action.name, parameters=action.parameters,
+                                attempts=attempt, errors=errors), action
+            except ModelReplyError as exc:
+                errors.append(str(exc))
+                messages = messages + [
+                    Message("assistant", reply.text),
+                    Message("user", self.prompts.render("controller_retry", errors=str(exc),
+                                                        action_names=names)),
+                ]
+        return self._fallback(errors), self._safe_call()
+
+    def _safe_call(self) -> ActionCall | None:
+        if self.safe_action is None:
+            return None
+        action = next(a for a in self.actions if a.name == self.safe_action)
+        return ActionCall(self.safe_action, {k: p.default for k, p in action.parameters.items()})
+
+    def _fallback(self, errors: list[str]) -> Decision:
+        call = self._safe_call()
+        return Decision(
+            reasoning="The Controller's reply was invalid twice; the safe action was taken.",
+            action=call.name if call else "(stop)", parameters=call.parameters if call else {},
+            attempts=2, errors=errors, fallback=True,
+        )

@@ -1,0 +1,94 @@
+"""How an episode ended, the records the Curator reads, and the run summary."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from racas.agent.records import CallRecord, ResultRecord, RoleTotals, RunSummary, StepRecord
+from racas.config.run import ROLES, RunConfig
+from racas.robots.base import ActionCall, ActionResult
+
+
+@dataclass
+class Outcome:
+    started: float
+    reason: str = ""
+    detail: str = ""
+    success: bool = False
+    environment: str | None = None
+    summary: RunSummary | None = None
+
+    def end(self, reason: str, detail: str, success: bool = False) -> bool:
+        if not self.reason:  # the first reason wins (e.g. a fault before the finally)
+            self.reason, self.detail, self.success = reason, detail, success
+        return True
+
+
+def result_record(result: ActionResult | ActionCall | None, stop_only: bool = False) -> ResultRecord:
+    if isinstance(result, ActionResult):
+        return ResultRecord(sent=result.sent.text(), sent_parameters=result.sent.parameters,
+                            success=result.success, error=result.error, note=result.note,
+                            duration_s=round(result.duration_s, 4))
+    if stop_only:
+        return ResultRecord(sent="(stop)", success=True, note="robot stopped: no valid action")
+    return ResultRecord(sent=result.text() if result else "(none)", success=True,
+                        note="not sent to the robot: ends the run")
+
+
+def step_summary_text(record: StepRecord, previous: StepRecord | None, pending: bool,
+                      outcome: Outcome | None = None) -> str:
+    """The interaction record handed to the Curator (plain text, data only)."""
+    lines = []
+    if previous is not None and previous.result is not None:
+        r = previous.result
+        status = "succeeded" if r.success else f"FAILED ({r.error})"
+        lines.append(f"Result of step {previous.step} ({r.sent}): {status}. {r.note}".strip())
+    if outcome is None:
+        lines += [f"Step {record.step}.", f"Proprioception: {record.proprioception}",
+                  f"Visual query: {record.query or '(none)'}"]
+        lines += [f"Camera {o.camera} answered: {o.answer}" for o in record.observations]
+        d = record.decision
+        params = f" {d.parameters}" if d.parameters else ""
+        lines.append(f"Chosen action: {d.action}{params}. Reasoning: {d.reasoning}")
+        if d.fallback:
+            lines.append("The Controller's replies were invalid; the safe action was used.")
+        if pending:
+            lines.append("(This action is executing now; its result comes with the next record.)")
+    else:
+        lines.append(f"Episode ended: {outcome.reason} - {outcome.detail}. "
+                     f"Success: {'yes' if outcome.success else 'no'}.")
+        if outcome.environment:
+            lines.append(f"The environment reported: {outcome.environment}")
+    return "\n".join(lines)
+
+
+def totals(calls: list[CallRecord]) -> dict[str, RoleTotals]:
+    out = {role: RoleTotals() for role in (*ROLES, "all")}
+    for c in calls:
+        for key in (c.role, "all"):
+            t = out[key]
+            t.calls += 1
+            t.prompt_tokens += c.prompt_tokens
+            t.completion_tokens += c.completion_tokens
+            t.cost_usd = round(t.cost_usd + c.cost_usd, 6)
+            t.latency_s = round(t.latency_s + c.latency_s, 4)
+    return out
+
+
+def summarise(cfg: RunConfig, run_id: str, outcome: Outcome, records: list[StepRecord],
+              final_calls: list[CallRecord], simulated: bool) -> RunSummary:
+    calls = [c for r in records for c in r.calls]
+    calls += [c for c in final_calls if all(c is not x for x in calls)]
+    models = {role: cfg.run.models.for_role(role).label for role in ROLES}
+    if cfg.run.policy == "random":
+        models = {role: "random policy (no model)" for role in ROLES}
+    return RunSummary(
+        run_id=run_id, profile=cfg.profile.name, task=cfg.task.name, success=outcome.success,
+        stop_reason=outcome.reason or "fault", detail=outcome.detail, steps=len(records),
+        wall_time_s=round(time.time() - outcome.started, 3), seed=cfg.run.seed, models=models,
+        memory_mode=cfg.run.memory.mode, totals=totals(calls),
+        faults=sum(1 for r in records if r.fault or r.decision.fallback),
+        simulated_perception=simulated and cfg.run.policy != "random",
+        episode_outcome=outcome.environment,
+    )

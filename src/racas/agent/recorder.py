@@ -1,0 +1,79 @@
+"""The run folder: resolved config, steps.jsonl (flushed per step), frames, summary.json.
+
+Every string written passes through :func:`redact`, so a secret from the environment can
+never reach a record even if a model or an adapter echoes it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import time
+from pathlib import Path
+from typing import Any
+
+from racas.agent.records import RunSummary, StepRecord
+from racas.robots.base import Frame
+
+SECRET_NAME = re.compile(r"(KEY|TOKEN|SECRET|PASSWORD)", re.IGNORECASE)
+
+
+def secrets_from_env(extra_names: list[str] | None = None) -> list[str]:
+    names = {n for n in os.environ if SECRET_NAME.search(n)} | set(extra_names or [])
+    return sorted({os.environ[n] for n in names if len(os.environ.get(n, "")) >= 6}, key=len, reverse=True)
+
+
+def redact(value: Any, secrets: list[str]) -> Any:
+    if isinstance(value, str):
+        for secret in secrets:
+            value = value.replace(secret, "[redacted]")
+        return value
+    if isinstance(value, dict):
+        return {k: redact(v, secrets) for k, v in value.items()}
+    if isinstance(value, list):
+        return [redact(v, secrets) for v in value]
+    return value
+
+
+class RunRecorder:
+    """Writes one run folder. Safe to kill at any moment: each step is one flushed line."""
+
+    def __init__(self, output: Path, name: str, secret_env: list[str] | None = None):
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        base = Path(output) / f"{stamp}-{name}"
+        path, n = base, 1
+        while path.exists():
+            n += 1
+            path = base.with_name(f"{base.name}-{n}")
+        self.dir = path
+        (self.dir / "frames").mkdir(parents=True)
+        self.run_id = self.dir.name
+        self.secrets = secrets_from_env(secret_env)
+        self._steps = open(self.dir / "steps.jsonl", "a", encoding="utf-8")  # noqa: SIM115
+
+    def write_config(self, config: dict[str, Any]) -> None:
+        self._write_json("config.json", config)
+
+    def save_frame(self, step: int, frame: Frame, quality: int = 85) -> str:
+        rel = f"frames/step_{step:04d}_{frame.camera}.jpg"
+        frame.image.convert("RGB").save(self.dir / rel, "JPEG", quality=quality)
+        return rel
+
+    def write_step(self, record: StepRecord) -> None:
+        line = json.dumps(redact(record.model_dump(mode="json"), self.secrets), ensure_ascii=False)
+        self._steps.write(line + "\n")
+        self._steps.flush()
+        os.fsync(self._steps.fileno())
+
+    def write_summary(self, summary: RunSummary) -> None:
+        self._write_json("summary.json", summary.model_dump(mode="json"))
+
+    def close(self) -> None:
+        if not self._steps.closed:
+            self._steps.close()
+
+    def _write_json(self, name: str, data: dict[str, Any]) -> None:
+        tmp = self.dir / (name + ".tmp")
+        tmp.write_text(json.dumps(redact(data, self.secrets), indent=2, ensure_ascii=False), encoding="utf-8")
+        os.replace(tmp, self.dir / name)

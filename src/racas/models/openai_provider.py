@@ -1,0 +1,376 @@
+"""The OpenAI-compatible provider: OpenAI, Azure, Ollama, vLLM, llama.cpp server, OpenRouter.
+
+One :class:`OpenAIProvider` per role, built on the official SDK's ``AsyncOpenAI``. Timeouts
+and retries (429, 5xx, connection errors, with exponential backoff and the server's
+``retry-after``) are the SDK's own. Structured output has four modes; ``auto`` probes them
+in order, json_schema -> json_object -> tools -> prompt, once per provider instance.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import base64
+import io
+import ipaddress
+import json
+import logging
+import os
+import re
+import time
+from typing import TYPE_CHECKING, Any, Literal
+from urllib.parse import urlsplit
+
+import openai
+from pydantic import BaseModel, ConfigDict, Field
+
+from racas.config.loading import parse
+from racas.errors import ModelError
+from racas.models.base import Message, ModelProvider, ModelReply, Usage, estimate_tokens
+from racas.models.parsing import parse_json_object
+
+if TYPE_CHECKING:
+    from racas.config.run import ImageOptions, ModelSpec
+    from racas.robots.base import Frame
+
+log = logging.getLogger(__name__)
+
+DEFAULT_BASE_URL = "https://api.openai.com/v1"
+PLACEHOLDER_KEY = "not-needed"  # local servers (llama.cpp, Ollama, vLLM) ignore the key
+AUTO_ORDER = ("json_schema", "json_object", "tools", "prompt")
+# Words in a 400/422 that mean "this server does not do that structured-output mode".
+REJECTION_HINTS = ("response_format", "json_schema", "json_object", "schema", "unsupported",
+                   "not supported", "tool", "function", "grammar")
+RETRYABLE = (408, 409, 429)
+_THINK = re.compile(r"<think>.*?</think>", re.DOTALL | re.IGNORECASE)
+
+
+class OpenAIOptions(BaseModel):
+    """``options:`` of an openai model in a run file."""
+
+    model_config = ConfigDict(extra="forbid")
+    extra_body: dict[str, Any] = Field(
+        default_factory=dict, description="extra JSON fields sent with every request (server-specific)"
+    )
+    organization: str | None = None
+    project: str | None = None
+    max_tokens_parameter: Literal["max_tokens", "max_completion_tokens"] = Field(
+        default="max_tokens", description="newer OpenAI reasoning models need max_completion_tokens"
+    )
+
+
+# -- endpoint and key --------------------------------------------------------------------------
+
+def is_local_url(url: str) -> bool:
+    """Whether ``url`` points at this machine or a private network (a self-hosted server)."""
+    host = (urlsplit(url).hostname or "").lower()
+    if host in ("localhost", "host.docker.internal") or host.endswith((".localhost", ".local")):
+        return True
+    try:
+        address = ipaddress.ip_address(host)
+    except ValueError:
+        return False
+    return address.is_loopback or address.is_private or address.is_unspecified
+
+
+def is_official_url(url: str) -> bool:
+    host = (urlsplit(url).hostname or "").lower()
+    return host == "api.openai.com" or host.endswith(".api.openai.com")
+
+
+def display_url(url: str) -> str:
+    """The URL without any ``user:password@`` part, for messages."""
+    parts = urlsplit(url)
+    if parts.username is None and parts.password is None:
+        return url
+    netloc = parts.hostname or ""
+    if parts.port:
+        netloc += f":{parts.port}"
+    return parts._replace(netloc=netloc).geturl()
+
+
+def resolve_key(spec: ModelSpec, base_url: str) -> str:
+    """The API key from ``spec.api_key_env``; a placeholder for a local server without one."""
+    key = os.environ.get(spec.api_key_env, "").strip()
+    if key:
+        return key
+    if is_local_url(base_url):
+        return PLACEHOLDER_KEY
+    where = "the OpenAI API" if is_official_url(base_url) else display_url(base_url)
+    raise ModelError(
+        f"{spec.label}: no API key for {where}: the environment variable {spec.api_key_env} "
+        f"is not set. Set it before running, e.g. `export {spec.api_key_env}=sk-...` (if this "
+        "server needs no key, any value works), or set api_key_env in the run file to the "
+        "variable that holds your key."
+    )
+
+
+# -- messages and images -----------------------------------------------------------------------
+
+def encode_frame(frame: Frame, options: ImageOptions) -> dict[str, Any]:
+    """A camera frame as an ``image_url`` content part: a base64 JPEG data URL, downscaled so
+    its longest side is at most ``options.max_side`` (never upscaled)."""
+    from PIL import Image
+
+    image = frame.image if frame.image.mode == "RGB" else frame.image.convert("RGB")
+    longest = max(image.size)
+    if longest > options.max_side:
+        scale = options.max_side / longest
+        size = (max(1, round(image.width * scale)), max(1, round(image.height * scale)))
+        image = image.resize(size, Image.Resampling.LANCZOS)
+    buffer = io.BytesIO()
+    image.save(buffer, format="JPEG", quality=options.jpeg_quality)
+    data = base64.b64encode(buffer.getvalue()).decode("ascii")
+    return {"type": "image_url",
+            "image_url": {"url": f"data:image/jpeg;base64,{data}", "detail": options.detail}}
+
+
+def to_chat_messages(messages: list[Message], options: ImageOptions) -> list[dict[str, Any]]:
+    """racas messages as Chat Completions messages; text first, then the images in order."""
+    chat = []
+    for message in messages:
+        if not message.images:
+            chat.append({"role": message.role, "content": message.text})
+            continue
+        parts: list[dict[str, Any]] = [{"type": "text", "text": message.text}] if message.text else []
+        parts.extend(encode_frame(frame, options) for frame in message.images)
+        chat.append({"role": message.role, "content": parts})
+    return chat
+
+
+def schema_instruction(schema: dict[str, Any]) -> str:
+    return ("Reply with only one JSON object that matches this JSON Schema, with no other "
+            "text before or after it:\n" + json.dumps(schema, indent=1))
+
+
+def with_schema_prompt(chat: list[dict[str, Any]], schema: dict[str, Any]) -> list[dict[str, Any]]:
+    """``prompt`` mode: the schema appended to the system message (one is added if absent)."""
+    instruction = schema_instruction(schema)
+    chat = list(chat)
+    if chat and chat[0]["role"] == "system" and isinstance(chat[0]["content"], str):
+        chat[0] = {"role": "system", "content": f"{chat[0]['content']}\n\n{instruction}"}
+    else:
+        chat.insert(0, {"role": "system", "content": instruction})
+    return chat
+
+
+def safe_name(name: str) -> str:
+    """A schema/function name the API accepts: ``^[a-zA-Z0-9_-]{1,64}$``."""
+    return re.sub(r"[^a-zA-Z0-9_-]", "_", name)[:64] or "reply"
+
+
+def mode_arguments(mode: str, schema: dict[str, Any], name: str) -> dict[str, Any]:
+    """The request fields that ask for structured output in ``mode``."""
+    name = safe_name(name)
+    if mode == "json_schema":
+        # Strict mode needs every property required and additionalProperties false;
+        # racas's schemas are built that way.
+        return {"response_format": {"type": "json_schema",
+                                    "json_schema": {"name": name, "schema": schema, "strict": True}}}
+    if mode == "json_object":
+        # The schema inside json_object is what llama-cpp-python's server and llama.cpp accept.
+        return {"response_format": {"type": "json_object", "schema": schema}}
+    if mode == "tools":
+        function = {"name": name, "description": "Give your answer.", "parameters": schema}
+        return {"tools": [{"type": "function", "function": function}],
+                "tool_choice": {"type": "function", "function": {"name": name}}}
+    return {}
+
+
+def extract_object(text: str) -> dict[str, Any] | None:
+    """The JSON object in a reply: tolerates code fences, prose and ``<think>`` blocks."""
+    value = parse_json_object(_THINK.sub("", text))
+    return value if isinstance(value, dict) else None
+
+
+def is_mode_rejection(exc: openai.APIStatusError) -> bool:
+    """A 400/422 saying the server does not support the structured-output mode tried."""
+    if exc.status_code not in (400, 422):
+        return False
+    detail = f"{exc.message} {json.dumps(exc.body, default=str)}".lower()
+    return any(hint in detail for hint in REJECTION_HINTS)
+
+
+def _status_hint(status: int, env: str, mode: str) -> str:
+    if status == 401:
+        return f"the server rejected the API key: check the value of {env}"
+    if status == 403:
+        return f"the key in {env} has no access to this model, organization or project"
+    if status == 404:
+        return "check the model name and that base_url is the API root (it usually ends in /v1)"
+    if status in (400, 422):
+        return (f"the server refused the request (structured output mode {mode!r}); if it does "
+                "not support that mode, set structured_output to json_object, tools or prompt")
+    if status == 429:
+        return "rate limit or quota exhausted: wait, lower the concurrency, or check your plan"
+    if status >= 500:
+        return "the server failed: check its logs and that the model is loaded"
+    return "check the server's documentation for this status"
+
+
+# -- the provider ------------------------------------------------------------------------------
+
+class OpenAIProvider(ModelProvider):
+    """Any OpenAI-compatible Chat Completions endpoint.
+
+    ``base_url`` comes from the spec, else ``OPENAI_BASE_URL``, else OpenAI. The key is read
+    from the variable ``spec.api_key_env``; a local server may go without one. The key is
+    never put in a message, a log line or a reply.
+    """
+
+    def __init__(self, spec: ModelSpec):
+        super().__init__(spec)
+        self.options = parse(OpenAIOptions, spec.options, "run file", prefix="models.options")
+        self.base_url = spec.base_url or os.environ.get("OPENAI_BASE_URL") or DEFAULT_BASE_URL
+        if is_official_url(self.base_url) and not spec.model:
+            raise ModelError(f"{spec.label}: name a model, e.g. 'openai:gpt-4.1-mini'")
+        self._key = resolve_key(spec, self.base_url)
+        self.mode: str | None = None if spec.structured_output == "auto" else spec.structured_output
+        self._client: openai.AsyncOpenAI | None = None
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self._lock = asyncio.Lock()
+
+    def __repr__(self) -> str:
+        return f"OpenAIProvider({self.spec.label!r}, base_url={display_url(self.base_url)!r})"
+
+    def client(self) -> openai.AsyncOpenAI:
+        """The SDK client for the running event loop (a new loop gets a new client and lock)."""
+        loop = asyncio.get_running_loop()
+        if self._client is None or self._loop is not loop:
+            self._client = openai.AsyncOpenAI(
+                api_key=self._key, base_url=self.base_url,
+                organization=self.options.organization, project=self.options.project,
+                timeout=self.spec.timeout_s, max_retries=self.spec.max_retries,
+            )
+            self._loop, self._lock = loop, asyncio.Lock()
+        return self._client
+
+    async def complete(
+        self,
+        messages: list[Message],
+        *,
+        schema: dict[str, Any] | None = None,
+        schema_name: str = "reply",
+    ) -> ModelReply:
+        start = time.perf_counter()
+        self.client()
+        if any(m.images for m in messages):  # JPEG encoding is CPU work: keep the loop free
+            chat = await asyncio.to_thread(to_chat_messages, messages, self.spec.image)
+        else:
+            chat = to_chat_messages(messages, self.spec.image)
+        call = _Call(messages, chat, schema, schema_name, start)
+        if schema is None:
+            return await self._send_or_raise("text", call)
+        if self.mode is None:
+            async with self._lock:  # the first call probes; concurrent ones wait for its answer
+                if self.mode is None:
+                    return await self._probe(call)
+        return await self._send_or_raise(self.mode, call)
+
+    async def _probe(self, call: _Call) -> ModelReply:
+        """Try each structured-output mode in turn until the server accepts one; remember it."""
+        for mode in AUTO_ORDER:
+            try:
+                reply = await self._send(mode, call)
+            except openai.APIStatusError as exc:
+                if mode != AUTO_ORDER[-1] and is_mode_rejection(exc):
+                    log.info("%s: the server refused structured output mode %s (HTTP %s); "
+                             "trying the next one", self.spec.label, mode, exc.status_code)
+                    continue
+                raise self._error(exc, mode) from None
+            except openai.OpenAIError as exc:
+                raise self._error(exc, mode) from None
+            self.mode = mode
+            return reply
+        raise AssertionError("unreachable: the last mode re-raises")
+
+    async def _send_or_raise(self, mode: str, call: _Call) -> ModelReply:
+        try:
+            return await self._send(mode, call)
+        except openai.OpenAIError as exc:
+            raise self._error(exc, mode) from None
+
+    async def _send(self, mode: str, call: _Call) -> ModelReply:
+        """One request (the SDK retries it) in ``mode``; raises the SDK's errors."""
+        spec = self.spec
+        arguments: dict[str, Any] = {
+            "model": spec.model or "default",
+            "messages": with_schema_prompt(call.chat, call.schema) if mode == "prompt" else call.chat,
+            self.options.max_tokens_parameter: spec.max_tokens,
+        }
+        if spec.temperature is not None:
+            arguments["temperature"] = spec.temperature
+        if self.options.extra_body:
+            arguments["extra_body"] = dict(self.options.extra_body)
+        if call.schema is not None:
+            arguments.update(mode_arguments(mode, call.schema, call.schema_name))
+        response = await self.client().chat.completions.create(**arguments)
+        return self._reply(response, mode, call)
+
+    def _reply(self, response: Any, mode: str, call: _Call) -> ModelReply:
+        if not response.choices:
+            raise ModelError(f"{self.spec.label}: {display_url(self.base_url)} returned no choices")
+        choice = response.choices[0]
+        text = choice.message.content or ""
+        if mode == "tools":
+            text = _tool_arguments(choice.message) or text
+        data = None
+        # A reply cut off at max_tokens may still hold a complete inner object: do not trust it.
+        if mode != "text" and choice.finish_reason != "length":
+            data = extract_object(text)
+        usage = response.usage
+        if usage is not None and usage.prompt_tokens is not None:
+            tokens = Usage(usage.prompt_tokens or 0, usage.completion_tokens or 0)
+        else:
+            tokens = Usage(sum(estimate_tokens(m.text) for m in call.messages), estimate_tokens(text))
+        return ModelReply(text=text, usage=tokens, latency_s=time.perf_counter() - call.start,
+                          model=response.model or self.spec.model, data=data, mode=mode)
+
+    def _error(self, exc: openai.OpenAIError, mode: str) -> ModelError:
+        """A ModelError that says what failed, where and what to check; the key scrubbed out."""
+        where = f"{self.spec.label}: {display_url(self.base_url)}"
+        retried = f"(retried {self.spec.max_retries} times)"
+        if isinstance(exc, openai.APITimeoutError):
+            text = (f"{where} did not answer within {self.spec.timeout_s:g} s {retried}; raise "
+                    "timeout_s in the run file or check the server's load")
+        elif isinstance(exc, openai.APIConnectionError):
+            text = (f"{where} could not be reached {retried}: {exc}. Is the server running? "
+                    "Check base_url in the run file (or OPENAI_BASE_URL)")
+        elif isinstance(exc, openai.APIStatusError):
+            status = exc.status_code
+            tries = f" {retried}" if status in RETRYABLE or status >= 500 else ""
+            detail = str(exc.message)[:500]
+            hint = _status_hint(status, self.spec.api_key_env, mode)
+            text = f"{where} answered HTTP {status}{tries}: {detail}. {hint}"
+        else:
+            text = f"{where} failed: {type(exc).__name__}: {exc}"
+        return ModelError(self._scrub(text))
+
+    def _scrub(self, text: str) -> str:
+        if self._key and self._key != PLACEHOLDER_KEY:
+            text = text.replace(self._key, "***")
+        return text
+
+    async def aclose(self) -> None:
+        client, self._client, self._loop = self._client, None, None
+        if client is not None:
+            await client.close()
+
+
+class _Call:
+    """One ``complete`` call's inputs, shared by the modes tried for it."""
+
+    __slots__ = ("messages", "chat", "schema", "schema_name", "start")
+
+    def __init__(self, messages: list[Message], chat: list[dict[str, Any]],
+                 schema: dict[str, Any] | None, schema_name: str, start: float):
+        self.messages, self.chat, self.schema = messages, chat, schema
+        self.schema_name, self.start = schema_name, start
+
+
+def _tool_arguments(message: Any) -> str | None:
+    """The arguments string of the first function tool call, if any."""
+    for call in getattr(message, "tool_calls", None) or []:
+        function = getattr(call, "function", None)
+        if function is not None and function.arguments:
+            return function.arguments
+    return None

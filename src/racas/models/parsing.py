@@ -1,0 +1,26 @@
+"""Lenient extraction of one JSON object from model text (code fences, prose around it)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+
+def parse_json_object(text: str) -> Any:
+    """Return the first JSON object found in ``text``, or None when there is none."""
+    text = text.strip()
+    try:
+        return json.loads(text)
+    except (json.JSONDecodeError, ValueError):
+        pass
+    decoder = json.JSONDecoder()
+    for index, char in enumerate(text):
+        if char != "{":
+            continue
+        try:
+            value, _ = decoder.raw_decode(text, index)
+        except (json.JSONDecodeError, ValueError):
+            continue
+        if isinstance(value, dict):
+            return value
+    return None

@@ -1,0 +1,1 @@
+"""Bundled simulated worlds and environments reproducing the paper's settings."""
