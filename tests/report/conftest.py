@@ -19,7 +19,10 @@ from racas.agent.records import (
 )
 
 CAMERAS = ("front", "wrist")
-HOSTILE = '<script>document.title="pwned"</script><b>bold?</b> & "quotes"'
+HOSTILE = (
+    '<script>document.title="pwned"</script><b>bold?</b> & "quotes" '
+    '<img src="https://evil.example/x.png" onerror="alert(1)">'
+)
 T0 = 1_717_000_000.0
 # The cube's colour; the screenshot test looks for it to prove the frames were decoded.
 CUBE = (220, 30, 40)
@@ -98,7 +101,9 @@ def _result(step: int) -> ResultRecord | None:
                         success=True, duration_s=1.2)
 
 
-def make_step(folder: Path, step: int, *, hostile: bool = False, oracle: bool = False) -> StepRecord:
+def make_step(
+    folder: Path, step: int, *, hostile: bool = False, oracle: bool = False
+) -> StepRecord:
     observations = []
     for cam in CAMERAS:
         rel = f"frames/step{step:03d}_{cam}.jpg"

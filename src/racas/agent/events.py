@@ -16,22 +16,3 @@ class EpisodeListener:
     def on_result(self, step: int, result: Any) -> None: ...
     def on_step(self, record: Any) -> None: ...
     def on_end(self, summary: Any) -> None: ...
-
-
-class Broadcast(EpisodeListener):
-    """Fans every call out to several listeners; a failing listener never stops the robot."""
-
-    def __init__(self, listeners: list[EpisodeListener]):
-        self.listeners = list(listeners)
-
-    def __getattribute__(self, name: str) -> Any:
-        if not name.startswith("on_"):
-            return object.__getattribute__(self, name)
-
-        def fan_out(*args: Any) -> None:
-            for listener in object.__getattribute__(self, "listeners"):
-                try:
-                    getattr(listener, name)(*args)
-                except Exception:  # noqa: BLE001 - a display bug must not end a run
-                    pass
-        return fan_out

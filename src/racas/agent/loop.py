@@ -6,6 +6,7 @@ import asyncio
 import random
 import time
 
+from racas.agent.actions import TASK_COMPLETE
 from racas.agent.calls import CallLog
 from racas.agent.controller import Controller, StepContext
 from racas.agent.events import EpisodeListener
@@ -13,12 +14,11 @@ from racas.agent.memory import Memory
 from racas.agent.monitors import Monitors
 from racas.agent.outcome import Outcome, result_record, step_summary_text, summarise
 from racas.agent.prompts import Prompts
-from racas.agent.records import Decision, Observation, StepRecord
 from racas.agent.recorder import RunRecorder
-from racas.agent.actions import TASK_COMPLETE
+from racas.agent.records import Decision, Observation, StepRecord
 from racas.config.run import RunConfig
 from racas.errors import RacasError, SafetyStop
-from racas.models.base import ModelProvider, estimate_tokens
+from racas.models.base import ModelProvider
 from racas.robots.base import ActionCall, RobotAdapter
 from racas.robots.cameras import preprocess
 

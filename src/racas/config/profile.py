@@ -58,9 +58,8 @@ class ParameterDef(Strict):
             raise ValueError(f"minimum/maximum only apply to numbers, not type '{self.type}'")
         if self.enum is not None and self.type != "string":
             raise ValueError("enum only applies to type 'string'")
-        if numeric and self.minimum is not None and self.maximum is not None:
-            if self.minimum > self.maximum:
-                raise ValueError(f"minimum {self.minimum} is above maximum {self.maximum}")
+        if numeric and self.minimum is not None and self.maximum is not None and self.minimum > self.maximum:
+            raise ValueError(f"minimum {self.minimum} is above maximum {self.maximum}")
         if self.default is not None:
             problem = self.check_value(self.default)
             if problem:
@@ -128,7 +127,9 @@ class ActionDef(Strict):
         for pname, p in self.parameters.items():
             bits = [p.type]
             if p.minimum is not None or p.maximum is not None:
-                bits.append(f"{p.minimum if p.minimum is not None else '-inf'}..{p.maximum if p.maximum is not None else 'inf'}")
+                low = "-inf" if p.minimum is None else f"{p.minimum:g}"
+                high = "inf" if p.maximum is None else f"{p.maximum:g}"
+                bits.append(f"{low}..{high}")
             if p.unit:
                 bits.append(p.unit)
             if p.enum:
@@ -279,16 +280,22 @@ def load_profile(folder: Path | str) -> RobotProfile:
 
     desc_path = folder / spec.description_file
     if not desc_path.is_file():
-        raise ConfigError(str(spec_path), [f"description_file: {spec.description_file!r} not found in {folder}; expected the robot description (markdown)"])
+        raise ConfigError(str(spec_path), [f"description_file: {spec.description_file!r} not found in {folder}; "
+                                           "expected the robot description (markdown)"])
     description = desc_path.read_text(encoding="utf-8").strip()
     if not description:
-        raise ConfigError(str(desc_path), ["(top level): empty; expected a natural-language description of the robot"])
+        raise ConfigError(str(desc_path), ["(top level): empty; expected a natural-language description"])
 
     actions_path = folder / spec.actions_file
     actions = parse(ActionsFile, read_data(actions_path), actions_path).actions
     names = [a.name for a in actions]
     if spec.safe_action is not None and spec.safe_action not in names:
-        raise ConfigError(str(spec_path), [f"safe_action: {spec.safe_action!r} is not an action; expected one of {names} or null"])
+        raise ConfigError(str(spec_path), [f"safe_action: {spec.safe_action!r} is not an action; "
+                                           f"expected one of {names} or null"])
+    safe = next((a for a in actions if a.name == spec.safe_action), None)
+    if safe is not None and any(p.default is None for p in safe.parameters.values()):
+        raise ConfigError(str(actions_path), [f"actions.{safe.name}: the safe action needs a default for "
+                                              "every parameter; expected defaults"])
 
     overrides = {}
     for key, rel in spec.prompts.items():

@@ -7,7 +7,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, Field, field_validator, model_validator
 
-from racas.config.loading import load, parse
+from racas.config.loading import parse
 from racas.config.profile import RobotProfile, Strict, load_profile
 from racas.config.task import TaskSpec, load_task
 from racas.errors import ConfigError
@@ -129,7 +129,8 @@ def resolve(run: RunFile, base: Path, path: Path | None = None) -> RunConfig:
              "(set 'real: true' in the run file or pass --real)"],
         )
     if "task_complete" in profile.action_names and task.allow_task_complete:
-        raise ConfigError(str(base / run.task), ["allow_task_complete: the profile already defines task_complete; expected false"])
+        raise ConfigError(str(base / run.task), ["allow_task_complete: the profile already defines "
+                                                 "task_complete; expected false"])
     memory_file = (base / run.memory.persist) if run.memory.persist else None
     return RunConfig(
         path=path, run=run, profile=profile, task=task,

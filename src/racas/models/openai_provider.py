@@ -49,7 +49,7 @@ class OpenAIOptions(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     extra_body: dict[str, Any] = Field(
-        default_factory=dict, description="extra JSON fields sent with every request (server-specific)"
+        default_factory=dict, description="extra JSON fields for every request (server-specific)"
     )
     organization: str | None = None
     project: str | None = None
@@ -131,7 +131,9 @@ def to_chat_messages(messages: list[Message], options: ImageOptions) -> list[dic
         if not message.images:
             chat.append({"role": message.role, "content": message.text})
             continue
-        parts: list[dict[str, Any]] = [{"type": "text", "text": message.text}] if message.text else []
+        parts: list[dict[str, Any]] = []
+        if message.text:
+            parts.append({"type": "text", "text": message.text})
         parts.extend(encode_frame(frame, options) for frame in message.images)
         chat.append({"role": message.role, "content": parts})
     return chat
@@ -164,8 +166,8 @@ def mode_arguments(mode: str, schema: dict[str, Any], name: str) -> dict[str, An
     if mode == "json_schema":
         # Strict mode needs every property required and additionalProperties false;
         # racas's schemas are built that way.
-        return {"response_format": {"type": "json_schema",
-                                    "json_schema": {"name": name, "schema": schema, "strict": True}}}
+        json_schema = {"name": name, "schema": schema, "strict": True}
+        return {"response_format": {"type": "json_schema", "json_schema": json_schema}}
     if mode == "json_object":
         # The schema inside json_object is what llama-cpp-python's server and llama.cpp accept.
         return {"response_format": {"type": "json_object", "schema": schema}}
@@ -292,9 +294,10 @@ class OpenAIProvider(ModelProvider):
     async def _send(self, mode: str, call: _Call) -> ModelReply:
         """One request (the SDK retries it) in ``mode``; raises the SDK's errors."""
         spec = self.spec
+        chat = with_schema_prompt(call.chat, call.schema) if mode == "prompt" else call.chat
         arguments: dict[str, Any] = {
             "model": spec.model or "default",
-            "messages": with_schema_prompt(call.chat, call.schema) if mode == "prompt" else call.chat,
+            "messages": chat,
             self.options.max_tokens_parameter: spec.max_tokens,
         }
         if spec.temperature is not None:
@@ -321,7 +324,8 @@ class OpenAIProvider(ModelProvider):
         if usage is not None and usage.prompt_tokens is not None:
             tokens = Usage(usage.prompt_tokens or 0, usage.completion_tokens or 0)
         else:
-            tokens = Usage(sum(estimate_tokens(m.text) for m in call.messages), estimate_tokens(text))
+            prompt = sum(estimate_tokens(m.text) for m in call.messages)
+            tokens = Usage(prompt, estimate_tokens(text))
         return ModelReply(text=text, usage=tokens, latency_s=time.perf_counter() - call.start,
                           model=response.model or self.spec.model, data=data, mode=mode)
 

@@ -14,7 +14,9 @@ from pydantic import ValidationError
 from racas.agent.records import CallRecord, RoleTotals, RunSummary, StepRecord
 
 ROLES = ("controller", "monitor", "curator")
-_IMAGE_TYPES = {".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".png": "image/png", ".webp": "image/webp"}
+_IMAGE_TYPES = {
+    ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".png": "image/png", ".webp": "image/webp",
+}
 
 
 # --------------------------------------------------------------------------- reading
@@ -270,11 +272,16 @@ def _pretty(value: Any) -> str:
 
 
 def _params(value: dict[str, Any]) -> str:
-    return ", ".join(f"{k}={json.dumps(v, ensure_ascii=False, default=str)}" for k, v in value.items())
+    """``x=0.1, mode="fast"``: strings quoted, so ``"0.1"`` and ``0.1`` read differently."""
+    return ", ".join(f"{key}={_json(v)}" for key, v in value.items())
+
+
+def _json(value: Any) -> str:
+    return json.dumps(value, ensure_ascii=False, default=str)
 
 
 def _value(value: Any) -> str:
-    return value if isinstance(value, str) else json.dumps(value, ensure_ascii=False, default=str)
+    return value if isinstance(value, str) else _json(value)
 
 
 def _environment() -> jinja2.Environment:

@@ -1,0 +1,173 @@
+"""The subcommands; each is a thin shell over the library."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import sys
+from pathlib import Path
+
+import click
+
+from racas.cli.main import (
+    EXIT_ACHIEVED,
+    EXIT_BAD_INPUT,
+    EXIT_FAULT,
+    EXIT_NOT_ACHIEVED,
+    builtin_profile_dir,
+    cli,
+    console,
+    err_console,
+)
+from racas.cli.validate import validate_path
+from racas.config.run import ModelSpec, RunConfig, load_run
+
+MODEL_HELP = "model as provider:model, e.g. openai:gpt-4.1-mini, local:smollm2-135m, oracle"
+
+
+def _apply_overrides(cfg: RunConfig, max_steps, seed, out, models: dict[str, str | None]) -> RunConfig:
+    run = cfg.run
+    if seed is not None:
+        run = run.model_copy(update={"seed": seed})
+    chosen = {role: ModelSpec.model_validate(v) for role, v in models.items() if v}
+    if chosen:
+        run = run.model_copy(update={"models": run.models.model_copy(update=chosen)})
+    task = cfg.task.model_copy(update={"max_steps": max_steps}) if max_steps else cfg.task
+    output = Path(out) if out else cfg.output_dir
+    return cfg.model_copy(update={"run": run, "task": task, "output_dir": output})
+
+
+def run_and_report(cfg: RunConfig, display: bool) -> int:
+    from racas.agent.session import run_episode
+    from racas.cli.display import LiveDisplay
+
+    console.print(f"[bold]racas[/] {cfg.profile.name} / {cfg.task.name}  seed {cfg.run.seed}  "
+                  f"policy {cfg.run.policy}")
+    for role in ("controller", "monitor", "curator"):
+        console.print(f"  {role:<10} {cfg.run.models.for_role(role).label}")
+    if cfg.run.models.monitor.provider == "oracle":
+        console.print("  [yellow]perception is SIMULATED: the Monitors answer from the simulator's "
+                      "ground truth, not from a vision model[/]")
+    listener = LiveDisplay(console, cfg.task.max_steps) if display else None
+    try:
+        if listener:
+            with listener:
+                outcome = asyncio.run(run_episode(cfg, listener))
+        else:
+            outcome = asyncio.run(run_episode(cfg))
+    except KeyboardInterrupt:
+        err_console.print("[yellow]interrupted: robot stopped, record closed[/]")
+        return EXIT_FAULT
+    summary = outcome.summary
+    run_dir = Path(cfg.output_dir) / summary.run_id
+    _write_report(run_dir)
+    colour = "green" if summary.success else "red"
+    console.print(f"[{colour}]{summary.stop_reason}[/]: {summary.detail}  ({summary.steps} steps, "
+                  f"{summary.wall_time_s:.1f} s, ${summary.totals['all'].cost_usd:.4f})")
+    console.print(f"run folder: {run_dir}")
+    if summary.stop_reason == "fault":
+        return EXIT_FAULT
+    return EXIT_ACHIEVED if summary.success else EXIT_NOT_ACHIEVED
+
+
+def _write_report(run_dir: Path) -> None:
+    try:
+        from racas.report.html import write_report
+    except ImportError:
+        return
+    path = write_report(run_dir)
+    console.print(f"report: {path}")
+
+
+@cli.command()
+@click.argument("run_file", type=click.Path(dir_okay=False))
+@click.option("--max-steps", type=click.IntRange(1), help="override the task's step limit")
+@click.option("--seed", type=int, help="override the run's seed")
+@click.option("--out", type=click.Path(file_okay=False), help="folder for run folders")
+@click.option("--controller", help=MODEL_HELP)
+@click.option("--monitor", help=MODEL_HELP)
+@click.option("--curator", help=MODEL_HELP)
+@click.option("--memory-mode", type=click.Choice(["curated", "append", "none"]))
+@click.option("--policy", type=click.Choice(["racas", "random"]))
+@click.option("--real", is_flag=True, help="allow driving real hardware")
+@click.option("--no-display", is_flag=True, help="plain output instead of the live display")
+def run(run_file, max_steps, seed, out, controller, monitor, curator, memory_mode, policy, real,
+        no_display):
+    """Run one episode of RUN_FILE. Exit 0 achieved, 1 not achieved, 2 bad input, 3 fault."""
+    overrides = {}
+    if memory_mode:
+        overrides["memory.mode"] = memory_mode
+    if policy:
+        overrides["policy"] = policy
+    if real:
+        overrides["real"] = True
+    cfg = load_run(run_file, overrides)
+    cfg = _apply_overrides(cfg, max_steps, seed, out,
+                           {"controller": controller, "monitor": monitor, "curator": curator})
+    sys.exit(run_and_report(cfg, display=not no_display and sys.stdout.isatty()))
+
+
+@cli.command()
+@click.option("--out", type=click.Path(file_okay=False), default="runs", show_default=True)
+@click.option("--no-display", is_flag=True)
+def demo(out, no_display):
+    """The offline demo: the built-in robot, no API key, no network."""
+    cfg = load_run(builtin_profile_dir("fake_rover") / "run.yaml")
+    cfg = _apply_overrides(cfg, None, None, out, {})
+    sys.exit(run_and_report(cfg, display=not no_display and sys.stdout.isatty()))
+
+
+@cli.command()
+@click.argument("path", type=click.Path(exists=False))
+@click.option("--kind", type=click.Choice(["profile", "actions", "task", "run"]),
+              help="what PATH is (guessed when omitted)")
+def validate(path, kind):
+    """Check a profile folder, actions.json, task or run file; exit 2 on any problem."""
+    what = validate_path(Path(path), kind)
+    console.print(f"[green]ok[/]: {path} is a valid {what}")
+
+
+@cli.command()
+@click.argument("run_dir", type=click.Path(exists=True, file_okay=False))
+@click.option("--out", type=click.Path(dir_okay=False), help="where to write the HTML")
+def report(run_dir, out):
+    """Render RUN_DIR as a self-contained HTML page."""
+    from racas.report.html import write_report
+
+    path = write_report(Path(run_dir), Path(out) if out else None)
+    console.print(f"report: {path}")
+
+
+@cli.command()
+@click.argument("name", required=False,
+                type=click.Choice(["profile", "actions", "task", "run", "step", "summary"]))
+@click.option("--out", type=click.Path(file_okay=False), help="write one <name>.schema.json per format")
+def schema(name, out):
+    """Print the JSON Schema of a file format (all of them without NAME)."""
+    from racas.config.schema import all_schemas
+
+    schemas = all_schemas()
+    if out:
+        os.makedirs(out, exist_ok=True)
+        for key, value in schemas.items():
+            Path(out, f"{key}.schema.json").write_text(json.dumps(value, indent=2) + "\n")
+        console.print(f"wrote {len(schemas)} schemas to {out}")
+        return
+    click.echo(json.dumps(schemas[name] if name else schemas, indent=2))
+
+
+@cli.command()
+@click.argument("name")
+@click.option("--dir", "parent", type=click.Path(file_okay=False), default=".", show_default=True)
+def init(name, parent):
+    """Scaffold a new robot profile folder NAME, with comments."""
+    from racas.config.scaffold import scaffold
+
+    try:
+        folder = scaffold(name, Path(parent))
+    except FileExistsError as exc:
+        err_console.print(f"[red]error[/]: {exc}")
+        sys.exit(EXIT_BAD_INPUT)
+    console.print(f"created {folder}: edit robot.md, actions.json and profile.yaml, then "
+                  f"`racas validate {folder}` and `racas run {folder / 'run.yaml'}`")

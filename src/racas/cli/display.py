@@ -1,0 +1,84 @@
+"""The live terminal display of a run (rich): step, query, answers, action, a spinner."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rich.console import Console, Group
+from rich.live import Live
+from rich.panel import Panel
+from rich.spinner import Spinner
+from rich.table import Table
+from rich.text import Text
+
+from racas.agent.events import EpisodeListener
+
+
+def _clip(text: str, n: int = 400) -> str:
+    text = " ".join(text.split())
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
+class LiveDisplay(EpisodeListener):
+    """Shows the current step as it unfolds and prints one line per finished step."""
+
+    def __init__(self, console: Console, max_steps: int):
+        self.console, self.max_steps = console, max_steps
+        self.step, self.phase, self.query = 0, "starting", ""
+        self.answers: list[Any] = []
+        self.decision: Any = None
+        self.live = Live(self._render(), console=console, refresh_per_second=8, transient=True)
+
+    def __enter__(self) -> LiveDisplay:
+        self.live.__enter__()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.live.__exit__(*exc)
+
+    def _render(self) -> Panel:
+        rows = Table.grid(padding=(0, 1))
+        rows.add_column(style="bold cyan", no_wrap=True)
+        rows.add_column()
+        rows.add_row("query", _clip(self.query) or "…")
+        for obs in self.answers:
+            rows.add_row(obs.camera, _clip(obs.answer, 300))
+        if self.decision is not None:
+            d = self.decision
+            params = f" {d.parameters}" if d.parameters else ""
+            rows.add_row("action", Text(f"{d.action}{params}", style="bold green"))
+            rows.add_row("why", _clip(d.reasoning, 300))
+        spinner = Spinner("dots", text=Text(self.phase, style="yellow"))
+        return Panel(Group(spinner, rows), title=f"step {self.step}/{self.max_steps}")
+
+    def _refresh(self) -> None:
+        self.live.update(self._render())
+
+    def on_phase(self, step: int, phase: str) -> None:
+        if step != self.step:
+            self.step, self.query, self.answers, self.decision = step, "", [], None
+        self.phase = phase
+        self._refresh()
+
+    def on_query(self, step: int, query: str) -> None:
+        self.query = query
+        self._refresh()
+
+    def on_observations(self, step: int, observations: list) -> None:
+        self.answers = observations
+        self._refresh()
+
+    def on_decision(self, step: int, decision: Any) -> None:
+        self.decision = decision
+        self._refresh()
+
+    def on_step(self, record: Any) -> None:
+        result = record.result
+        ok = "[green]ok[/]" if result and result.success else f"[red]{result.error if result else '-'}[/]"
+        flag = " [yellow](fallback)[/]" if record.decision.fallback else ""
+        self.console.print(f"[bold]step {record.step:>3}[/] {result.sent if result else record.decision.action}"
+                           f" -> {ok}{flag}  [dim]{record.latency_s:.2f} s, memory {record.memory_tokens} tok[/]")
+
+    def on_end(self, summary: Any) -> None:
+        self.phase = "done"
+        self._refresh()

@@ -1,0 +1,101 @@
+"""Success checks a task hands to the adapter: distance to a target, or target visible."""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import Field, TypeAdapter, ValidationError
+
+from racas.config.loading import format_loc
+from racas.errors import ConfigError
+from racas.robots.mujoco.render import Cameras
+from racas.robots.mujoco.scene import Instance, Scene
+from racas.robots.mujoco.settings import MujocoSettings, Strict
+
+WHERE = "task.yaml"
+
+
+class DistanceCheck(Strict):
+    """Success when ``body`` is within ``threshold`` metres of ``target`` (inclusive)."""
+
+    type: Literal["distance"]
+    body: str | None = Field(default=None, description="MJCF body; default: proprioception.body")
+    target: str | None = Field(default=None, description="object or body; default: first hidden")
+    threshold: float = Field(gt=0, description="metres")
+    planar: bool = Field(default=False, description="ignore height (ground robots)")
+
+
+class VisibleCheck(Strict):
+    """Success when ``target`` covers at least ``min_pixel_share`` of any camera's image."""
+
+    type: Literal["visible"]
+    target: str | None = Field(default=None, description="object or body; default: first hidden")
+    min_pixel_share: float = Field(default=0.001, gt=0, le=1)
+    cameras: list[str] | None = Field(default=None, description="default: every camera")
+
+
+Check = Annotated[DistanceCheck | VisibleCheck, Field(discriminator="type")]
+CHECK = TypeAdapter(Check)
+
+
+class Checks:
+    """Parses checks once (errors name the task field) and evaluates them on the scene."""
+
+    def __init__(self, scene: Scene, cameras: Cameras, settings: MujocoSettings):
+        self.scene, self.cameras, self.settings = scene, cameras, settings
+        self._parsed: dict[str, tuple[Check, int, list[Instance]]] = {}
+
+    def parse(self, check: dict[str, Any]) -> tuple[Check, int, list[Instance]]:
+        key = json.dumps(check, sort_keys=True, default=str)
+        if key not in self._parsed:
+            self._parsed[key] = self._parse(check)
+        return self._parsed[key]
+
+    def _parse(self, check: dict[str, Any]) -> tuple[Check, int, list[Instance]]:
+        try:
+            spec = CHECK.validate_python(check)
+        except ValidationError as exc:
+            raise ConfigError(WHERE, [f"success.check.{format_loc(tuple(e['loc']))}: {e['msg']}"
+                                      for e in exc.errors(include_url=False)]) from None
+        hidden = self.settings.randomize.hidden if self.settings.randomize else []
+        target = spec.target or (hidden[0] if hidden else None)
+        if target is None:
+            raise ConfigError(WHERE, ["success.check.target: missing; expected an object or "
+                                      "body name (no hidden object to default to)"])
+        instances = self.scene.target(target, "success.check.target")
+        body = -1
+        if isinstance(spec, DistanceCheck):
+            name = spec.body or self.settings.proprioception.body
+            if name is None:
+                raise ConfigError(WHERE, ["success.check.body: missing; expected an MJCF body "
+                                          "(or set adapter.proprioception.body)"])
+            body = self.scene.id("body", name, "success.check.body")
+        if isinstance(spec, VisibleCheck):
+            known = [v.name for v in self.cameras.views]
+            unknown = sorted(set(spec.cameras or []) - set(known))
+            if unknown:
+                raise ConfigError(WHERE, [f"success.check.cameras: unknown {unknown}; "
+                                          f"expected any of {known}"])
+        return spec, body, instances
+
+    def distance(self, check: dict[str, Any]) -> float:
+        spec, body, instances = self.parse(check)
+        if not isinstance(spec, DistanceCheck):
+            raise ConfigError(WHERE, ["success.check.type: expected 'distance' here"])
+        delta = self.scene.data.xpos[body] - self.scene.position(instances)
+        if spec.planar:
+            delta = delta[:2]
+        return float(np.linalg.norm(delta))
+
+    def best_share(self, check: dict[str, Any], full: bool = False) -> float:
+        spec, _, instances = self.parse(check)
+        names = spec.cameras or [v.name for v in self.cameras.views]
+        return max(self.cameras.share(n, instances, full) for n in names)
+
+    def holds(self, check: dict[str, Any]) -> bool:
+        spec, _, _ = self.parse(check)
+        if isinstance(spec, DistanceCheck):
+            return self.distance(check) <= spec.threshold
+        return self.best_share(check) >= spec.min_pixel_share

@@ -1,0 +1,151 @@
+"""Carrying out declared actions in the simulator: controls, tracked joints, disturbances."""
+
+from __future__ import annotations
+
+import math
+import threading
+from dataclasses import dataclass
+
+import numpy as np
+
+from racas.robots.mujoco._gl import mujoco
+from racas.robots.mujoco.scene import Scene
+from racas.robots.mujoco.settings import ActionSpec, Disturbance, MujocoSettings
+
+CHUNK = 10  # physics steps between stop/disturbance checks
+LIMIT_EPS = 1e-6
+
+
+@dataclass
+class Outcome:
+    """What one action did in the simulator."""
+
+    refused: str | None = None  # why it was not carried out
+    sim_s: float = 0.0
+    stopped: bool = False
+
+
+class Current:
+    """A seeded force on one body: steady part of random heading plus a slow gust."""
+
+    def __init__(self, spec: Disturbance, body: int, seed: int):
+        rng = np.random.default_rng([seed, 7])
+        self.spec, self.body = spec, body
+        self.heading = rng.uniform(-math.pi, math.pi)
+        self.gust_heading = rng.uniform(-math.pi, math.pi)
+        self.phase = rng.uniform(0, 2 * math.pi)
+
+    def force(self, t: float) -> np.ndarray:
+        s = self.spec
+        gust = s.gust_n * math.sin(2 * math.pi * t / s.period_s + self.phase)
+        return np.array([
+            s.force_n * math.cos(self.heading) + gust * math.cos(self.gust_heading),
+            s.force_n * math.sin(self.heading) + gust * math.sin(self.gust_heading),
+            s.vertical_n,
+        ])
+
+
+class Motion:
+    """Runs action specs on the scene; owns the joint tracker and the stop flag."""
+
+    def __init__(self, scene: Scene, settings: MujocoSettings):
+        self.scene, self.settings = scene, settings
+        self.stop_requested = threading.Event()
+        self.current: Current | None = None
+        self.tracker: dict[str, float] = {k: t.start for k, t in settings.tracker.items()}
+        self._resolve()
+
+    def _resolve(self) -> None:
+        s, sc = self.settings, self.scene
+        self.actuators = {
+            name: sc.id("actuator", name, f"actions.{a}.{kind}.{name}")
+            for a, spec in s.actions.items()
+            for kind, table in (("ctrl", spec.ctrl), ("brake", spec.brake or {}))
+            for name in table
+        }
+        self.tracked: dict[str, tuple[int, int, float, float]] = {}
+        for key, t in s.tracker.items():
+            joint = sc.id("joint", t.joint, f"tracker.{key}.joint")
+            actuator = sc.id("actuator", t.actuator, f"tracker.{key}.actuator")
+            low, high = t.range or tuple(sc.model.jnt_range[joint])
+            if not high > low:
+                raise sc.error(f"tracker.{key}.range", f"expected low < high, found {[low, high]} "
+                               "(give range, or limit the joint in the MJCF)")
+            self.tracked[key] = (joint, actuator, float(low), float(high))
+        d = s.disturbance
+        self.disturbed_body = sc.id("body", d.body, "disturbance.body") if d else -1
+
+    # -- episode --
+    def reset(self, seed: int) -> None:
+        self.stop_requested.clear()
+        self.tracker = {k: t.start for k, t in self.settings.tracker.items()}
+        self.apply_tracker()
+        d = self.settings.disturbance
+        self.current = Current(d, self.disturbed_body, seed) if d and d.enabled else None
+
+    def apply_tracker(self) -> None:
+        for key, value in self.tracker.items():
+            _, actuator, low, high = self.tracked[key]
+            self.scene.data.ctrl[actuator] = low + (value + 1) / 2 * (high - low)
+
+    def joint_target(self, key: str) -> float:
+        _, _, low, high = self.tracked[key]
+        return low + (self.tracker[key] + 1) / 2 * (high - low)
+
+    # -- actions --
+    def run(self, name: str) -> Outcome:
+        """Carry out one declared action (targets held, then brake and settle)."""
+        spec = self.settings.actions[name]
+        new, refused = self._tracker_after(spec)
+        if refused:
+            return Outcome(refused=refused)
+        data, dt = self.scene.data, self.scene.model.opt.timestep
+        start = data.time
+        self.tracker = new
+        self.apply_tracker()
+        for actuator, value in spec.ctrl.items():
+            data.ctrl[self.actuators[actuator]] = value
+        hold = spec.steps if spec.steps is not None else round(spec.duration_s / dt)
+        stopped = self.advance(hold)
+        self.brake(spec)
+        stopped = self.advance(round(spec.settle_s / dt)) or stopped
+        return Outcome(sim_s=data.time - start, stopped=stopped)
+
+    def _tracker_after(self, spec: ActionSpec) -> tuple[dict[str, float], str | None]:
+        new = dict(self.tracker)
+        new.update(spec.set)
+        for key, delta in spec.increment.items():
+            new[key] = self.tracker[key] + delta
+        beyond = [k for k, v in new.items() if abs(v) > 1 + LIMIT_EPS]
+        if beyond:
+            parts = [f"{k} is at {self.tracker[k]:+.2f} and would go to {new[k]:+.2f}"
+                     for k in beyond]
+            return new, "refused: joint limit reached (" + "; ".join(parts) + ", limits are -1..+1)"
+        return new, None
+
+    def brake(self, spec: ActionSpec | None = None) -> None:
+        """Controls to rest: the action's brake values, else zero for what it drove."""
+        data = self.scene.data
+        if spec is None:
+            for actuator in self.actuators.values():
+                data.ctrl[actuator] = 0.0
+            self.apply_tracker()
+            return
+        for actuator in spec.ctrl:
+            data.ctrl[self.actuators[actuator]] = 0.0
+        for actuator, value in (spec.brake or {}).items():
+            data.ctrl[self.actuators[actuator]] = value
+
+    def advance(self, steps: int) -> bool:
+        """Step the physics; returns True when a stop request cut it short."""
+        model, data = self.scene.model, self.scene.data
+        while steps > 0:
+            if self.stop_requested.is_set():
+                self.brake()
+                return True
+            n = min(CHUNK, steps)
+            if self.current is not None:
+                data.xfrc_applied[self.current.body, :3] = self.current.force(data.time)
+            mujoco.mj_step(model, data, nstep=n)
+            steps -= n
+        return False

@@ -1,0 +1,161 @@
+"""The ``adapter:`` block of a MuJoCo profile: scene, actions, tracker, checks, randomisation."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+Range = tuple[float, float]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class RenderSettings(Strict):
+    """How frames are drawn. Shadows, reflections and skybox cost a lot in software rendering."""
+
+    shadows: bool = False
+    reflections: bool = False
+    skybox: bool = False
+    fog: bool = Field(default=False, description="distance fog from the MJCF <visual><map fog...>")
+    antialias: bool = Field(default=False, description="offscreen multisampling (4x); slower")
+    ground_truth: bool = Field(
+        default=True, description="put segmentation ground truth on frames (oracle perception)")
+    segmentation_max_side: int = Field(
+        default=320, ge=16, description="longest side of the (cropped) segmentation image")
+    min_report_share: float = Field(
+        default=0.0005, ge=0, le=1, description="smallest pixel share reported as visible")
+
+
+class ActionSpec(Strict):
+    """One profile action as actuator targets held for a while, then a settle/brake.
+
+    ``ctrl`` sets actuator controls (a velocity, force or position target, whatever the
+    MJCF actuator is); ``increment``/``set`` move tracked joints in tracker units [-1, 1].
+    """
+
+    ctrl: dict[str, float] = Field(default_factory=dict, description="actuator -> control value")
+    increment: dict[str, float] = Field(default_factory=dict, description="tracked joint -> delta")
+    set: dict[str, float] = Field(default_factory=dict, description="tracked joint -> value")
+    duration_s: float | None = Field(default=None, gt=0, description="how long the targets are held")
+    steps: int | None = Field(default=None, gt=0, description="or: how many physics steps")
+    settle_s: float = Field(default=0.5, ge=0, description="time simulated after the brake")
+    brake: dict[str, float] | None = Field(
+        default=None, description="actuator -> control while settling; default 0 for every ctrl")
+
+    @model_validator(mode="after")
+    def _one_length(self) -> ActionSpec:
+        if (self.duration_s is None) == (self.steps is None):
+            raise ValueError("give exactly one of duration_s or steps")
+        if not (self.ctrl or self.increment or self.set):
+            raise ValueError("an action needs ctrl, increment or set")
+        return self
+
+
+class TrackedJoint(Strict):
+    """A joint driven by a position actuator, tracked in [-1, 1] over its range."""
+
+    joint: str = Field(description="MJCF joint name")
+    actuator: str = Field(description="MJCF position actuator that drives it")
+    range: Range | None = Field(default=None, description="joint values at -1 and +1; default: joint range")
+    start: float = Field(default=0.0, ge=-1, le=1, description="tracker value at reset")
+
+
+class Placement(Strict):
+    """Where one body starts: a spot from ``choices`` plus offsets, or plain ranges.
+
+    A body with a free joint is moved through qpos; a body without joints is moved in the model.
+    """
+
+    body: str
+    choices: list[list[float]] | None = Field(
+        default=None, description="spots [x, y] or [x, y, yaw_deg]; ranges then add offsets")
+    x: Range | None = None
+    y: Range | None = None
+    z: Range | None = None
+    yaw_deg: Range | None = None
+
+
+class StartDistance(Strict):
+    body: str
+    target: str = Field(description="object name or MJCF body")
+    minimum: float = Field(ge=0, description="metres")
+
+
+class Randomisation(Strict):
+    """Seeded start randomisation; the hidden objects are never visible at the start."""
+
+    placements: list[Placement] = Field(default_factory=list)
+    joints: dict[str, Range] = Field(default_factory=dict, description="joint -> qpos range")
+    clearance_m: float = Field(default=0.05, ge=0, description="gap kept to other geometry")
+    hidden: list[str] = Field(default_factory=list, description="objects never visible at the start")
+    min_distance: list[StartDistance] = Field(default_factory=list)
+    max_tries: int = Field(default=300, ge=1)
+
+
+class Disturbance(Strict):
+    """A seeded current/wind: a constant force of random direction plus a slow gust."""
+
+    enabled: bool = False
+    body: str
+    force_n: float = Field(ge=0, description="steady horizontal force")
+    gust_n: float = Field(default=0.0, ge=0, description="amplitude of the varying part")
+    period_s: float = Field(default=20.0, gt=0, description="period of the gust")
+    vertical_n: float = Field(default=0.0, description="steady vertical force (up +)")
+
+
+class Proprioception(Strict):
+    """What the Controller is told about its own state."""
+
+    body: str | None = Field(default=None, description="body whose pose is reported")
+    frame: Literal["start", "world"] = Field(
+        default="start", description="odometry from the start pose, or world coordinates")
+    position: bool = True
+    heading: bool = True
+    height: bool = False
+    surface_z: float | None = Field(default=None, description="water surface height: report depth")
+    joints: list[str] = Field(default_factory=list, description="joint positions to report")
+    tracker: bool = True
+
+
+class ObjectDef(Strict):
+    """A named thing the oracle perception reports and the checks can refer to."""
+
+    name: str = Field(description="as reported, e.g. 'fire extinguisher'")
+    bodies: list[str] = Field(min_length=1, description="MJCF body names or glob patterns")
+    group: bool = Field(default=False, description="report all matching bodies as one object")
+
+
+class OracleSearch(Strict):
+    """Coarse pose discretisation for the minimum-steps search."""
+
+    body: str | None = Field(default=None, description="default: proprioception.body")
+    position_step_m: float = Field(default=0.25, gt=0)
+    yaw_step_deg: float = Field(default=15.0, gt=0)
+
+
+class MujocoSettings(Strict):
+    """Everything robot-specific about a MuJoCo robot: nothing of it lives in Python."""
+
+    scene: str = Field(description="MJCF file, relative to the profile folder")
+    timestep: float | None = Field(default=None, gt=0, description="override the MJCF timestep")
+    settle_on_reset_s: float = Field(default=0.3, ge=0)
+    render: RenderSettings = Field(default_factory=RenderSettings)
+    actions: dict[str, ActionSpec] = Field(min_length=1, description="profile action -> spec")
+    tracker: dict[str, TrackedJoint] = Field(default_factory=dict, description="name -> joint")
+    proprioception: Proprioception = Field(default_factory=Proprioception)
+    objects: list[ObjectDef] = Field(default_factory=list)
+    randomize: Randomisation | None = None
+    disturbance: Disturbance | None = None
+    oracle: OracleSearch = Field(default_factory=OracleSearch)
+
+    @model_validator(mode="after")
+    def _tracked_names(self) -> MujocoSettings:
+        for name, spec in self.actions.items():
+            unknown = sorted((set(spec.increment) | set(spec.set)) - set(self.tracker))
+            if unknown:
+                raise ValueError(f"action {name!r} moves {unknown}, which are not in tracker "
+                                 f"(tracked: {sorted(self.tracker)})")
+        return self

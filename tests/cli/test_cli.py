@@ -1,0 +1,105 @@
+"""The CLI as a user runs it: exit codes, messages, files."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import yaml
+from click.testing import CliRunner
+
+from racas.cli.main import cli
+from tests.conftest import write_profile, write_run
+
+
+def invoke(*args):
+    return CliRunner().invoke(cli, list(args), catch_exceptions=False)
+
+
+def test_validate_ok_and_bad(tmp_path):
+    good = write_profile(tmp_path / "good")
+    assert invoke("validate", str(good)).exit_code == 0
+    bad = write_profile(tmp_path / "bad", profile={"safe_action": "halt"})
+    result = invoke("validate", str(bad))
+    assert result.exit_code == 2
+    assert "safe_action: 'halt' is not an action" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_validate_run_and_task(tmp_path):
+    run = write_run(tmp_path, {"controller": "scripted", "monitor": "oracle"})
+    assert invoke("validate", str(run)).exit_code == 0
+    assert invoke("validate", str(tmp_path / "task.yaml")).exit_code == 0
+    spec = yaml.safe_load(run.read_text())
+    spec["models"]["monitor"] = "opnai:gpt-4.1"
+    run.write_text(yaml.safe_dump(spec))
+    result = invoke("validate", str(run))
+    assert result.exit_code == 2 and "Did you mean 'openai'?" in result.output
+
+
+def test_schema_prints_valid_json():
+    result = invoke("schema")
+    schemas = json.loads(result.output)
+    assert set(schemas) == {"profile", "actions", "task", "run", "step", "summary"}
+    assert json.loads(invoke("schema", "actions").output)["title"] == "ActionsFile"
+
+
+def test_init_scaffolds_a_valid_profile(tmp_path):
+    result = invoke("init", "my_arm", "--dir", str(tmp_path))
+    assert result.exit_code == 0
+    assert invoke("validate", str(tmp_path / "my_arm")).exit_code == 0
+    assert invoke("validate", str(tmp_path / "my_arm" / "run.yaml")).exit_code == 0
+    assert "# Robot profile" in (tmp_path / "my_arm" / "profile.yaml").read_text()
+    assert invoke("init", "my_arm", "--dir", str(tmp_path)).exit_code == 2
+
+
+def test_demo_runs_to_success(tmp_path):
+    result = invoke("demo", "--out", str(tmp_path), "--no-display")
+    assert result.exit_code == 0, result.output
+    assert "perception is SIMULATED" in result.output
+    (run_dir,) = list(tmp_path.iterdir())
+    assert json.loads((run_dir / "summary.json").read_text())["success"] is True
+
+
+def test_run_exit_code_not_achieved_and_overrides(tmp_path):
+    run = write_run(tmp_path, {"controller": "scripted", "monitor": "oracle"})
+    result = invoke("run", str(run), "--max-steps", "2", "--seed", "7", "--out", str(tmp_path / "o"))
+    assert result.exit_code == 1, result.output
+    (run_dir,) = list((tmp_path / "o").iterdir())
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert (summary["steps"], summary["seed"], summary["stop_reason"]) == (2, 7, "max_steps")
+
+
+def test_run_bad_model_override_is_exit_2(tmp_path):
+    run = write_run(tmp_path, {"controller": "scripted", "monitor": "oracle"})
+    result = invoke("run", str(run), "--controller", "nosuch:model")
+    assert result.exit_code == 2 and "Provider 'nosuch' is not registered" in result.output
+
+
+def test_ctrl_c_stops_the_robot_and_closes_the_record(tmp_path):
+    run = write_run(tmp_path, {"controller": "scripted", "monitor": "oracle"}, task={"max_steps": 50})
+    prof = tmp_path / "profile" / "profile.yaml"
+    spec = yaml.safe_load(prof.read_text())
+    spec["adapter"]["execute_delay_s"] = 0.5
+    prof.write_text(yaml.safe_dump(spec))
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "racas", "run", str(run), "--no-display", "--out",
+                             str(tmp_path / "o")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            env=env, text=True)
+    deadline = time.time() + 20
+    while time.time() < deadline and not list((tmp_path / "o").glob("*/steps.jsonl")):
+        time.sleep(0.1)
+    time.sleep(1.2)
+    proc.send_signal(signal.SIGINT)
+    out, _ = proc.communicate(timeout=20)
+    assert proc.returncode == 3, out
+    (run_dir,) = list((tmp_path / "o").iterdir())
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["stop_reason"] == "interrupted"
+    lines = (run_dir / "steps.jsonl").read_text().splitlines()
+    assert len(lines) == summary["steps"] >= 1
+    assert "Traceback" not in out

@@ -1,0 +1,1 @@
+"""Tests of the Gymnasium adapter and the Blackjack-42 environment."""
