@@ -103,3 +103,27 @@ def test_ctrl_c_stops_the_robot_and_closes_the_record(tmp_path):
     lines = (run_dir / "steps.jsonl").read_text().splitlines()
     assert len(lines) == summary["steps"] >= 1
     assert "Traceback" not in out
+
+
+def test_racas_stop_halts_a_running_episode(tmp_path, monkeypatch):
+    monkeypatch.setenv("RACAS_STATE_DIR", str(tmp_path / "state"))
+    run = write_run(tmp_path, {"controller": "scripted", "monitor": "oracle"}, task={"max_steps": 50})
+    prof = tmp_path / "profile" / "profile.yaml"
+    spec = yaml.safe_load(prof.read_text())
+    spec["adapter"]["execute_delay_s"] = 0.5
+    prof.write_text(yaml.safe_dump(spec))
+    proc = subprocess.Popen([sys.executable, "-m", "racas", "run", str(run), "--no-display", "--out",
+                             str(tmp_path / "o")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            env=dict(os.environ), text=True)
+    deadline = time.time() + 20
+    while time.time() < deadline and not list((tmp_path / "o").glob("*/steps.jsonl")):
+        time.sleep(0.1)
+    time.sleep(1.0)
+    result = invoke("stop")
+    assert f"pid {proc.pid}" in result.output
+    out, _ = proc.communicate(timeout=20)
+    assert proc.returncode == 3, out
+    (run_dir,) = list((tmp_path / "o").iterdir())
+    assert json.loads((run_dir / "summary.json").read_text())["stop_reason"] == "interrupted"
+    assert not list((tmp_path / "state").iterdir())  # the run unregistered itself
+    assert "no racas run is active" in invoke("stop").output

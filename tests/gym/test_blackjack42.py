@@ -159,6 +159,13 @@ def test_describe_lists_the_cards():
                              "the dealer's second card is face down.")
 
 
+def test_describe_gives_aces_both_ways_without_leaking_the_target():
+    for target in (30, 42):
+        env = rigged(["A", "K", "K", "K"], ["5", "K"], [], target=target)
+        assert describe(env).startswith("Your cards: A, K, K, K (sum 31, or 41 with an ace "
+                                        "counted as 11). Dealer shows: 5;")
+
+
 def test_threshold_policies_give_the_documented_ordering():
     knows_42 = play(threshold_policy(38), 400, seed=0)
     plays_21 = play(threshold_policy(17), 400, seed=0)

@@ -81,6 +81,8 @@ def test_bundled_profile_plays_a_hand():
         assert frames["table"].meta["ground_truth"]["text"].startswith("Your cards: ")
         assert adapter.proprioception().startswith("Actions taken this hand: 0.")
         assert adapter.finished() is None
+        assert adapter.preview(ActionCall("hit")) == [
+            "env.step(1) on racas.sim.blackjack42:racas/Blackjack42-v0 (action 'hit')"]
         result = adapter.execute(ActionCall("hit"))
         assert isinstance(result, ActionResult) and result.success
         assert result.sent == ActionCall("hit") and "action index 1" in result.note

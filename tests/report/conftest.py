@@ -90,15 +90,17 @@ def _decision(step: int) -> Decision:
 
 def _result(step: int) -> ResultRecord | None:
     if step == 2:  # the adapter clipped the distance
-        return ResultRecord(sent="push", sent_parameters={"direction": "right", "distance_m": 0.1},
+        return ResultRecord(sent="push(direction=right, distance_m=0.1)",
+                            sent_parameters={"direction": "right", "distance_m": 0.1},
                             success=True, note="distance_m clipped to 0.1", duration_s=1.9)
     if step == 3:
         return ResultRecord(sent="hold", success=False, error="gripper reported a stall",
                             duration_s=0.2)
     if step == 4:
         return None
-    return ResultRecord(sent="move_to", sent_parameters=_decision(step).parameters,
-                        success=True, duration_s=1.2)
+    params = _decision(step).parameters
+    sent = "move_to(" + ", ".join(f"{k}={v}" for k, v in params.items()) + ")"
+    return ResultRecord(sent=sent, sent_parameters=params, success=True, duration_s=1.2)
 
 
 def make_step(
@@ -138,7 +140,7 @@ def make_summary(steps: list[StepRecord], *, oracle: bool = False) -> RunSummary
                 t.latency_s += call.latency_s
     return RunSummary(
         run_id="2024-05-29T16-26-40_tabletop_push", profile="tabletop-arm",
-        task="Push the red cube into the blue bowl.", success=True, stop_reason="success",
+        task="push", success=True, stop_reason="success",
         detail="cube inside bowl (distance 0.01 m < 0.03 m)", steps=len(steps),
         wall_time_s=31.7, seed=7,
         models={"controller": "openai:gpt-4.1-mini", "monitor": "openai:gpt-4.1-mini",

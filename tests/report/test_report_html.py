@@ -12,7 +12,13 @@ from pathlib import Path
 import pytest
 
 from racas.agent.records import RunSummary
-from racas.report.html import load_run_folder, render_report, totals_from_steps, write_report
+from racas.report.html import (
+    load_run_folder,
+    render_report,
+    sent_name,
+    totals_from_steps,
+    write_report,
+)
 from tests.report.conftest import HOSTILE, make_run, make_step
 
 # ---------------------------------------------------------------- load_run_folder
@@ -139,10 +145,36 @@ def test_retry_clipping_fallback_and_fault_are_flagged(run_dir: Path) -> None:
     assert "distance_m clipped to 0.1" in step2
     assert "action_retry" in step2
     assert "<b>Fallback:</b>" in step3 and "after 2 attempt(s)" in step3
+    assert "pill warn\">retry" not in step3.split("</h2>")[1].split("</div>")[0]
     assert "action: &#39;jump&#39; is not one of" in step3
     assert "gripper reported a stall" in step3 and '<span class="pill bad">failed</span>' in step3
     assert "<b>Fault:</b>" in step4 and "monitor &#39;wrist&#39; timed out after 60 s" in step4
     assert "not executed" in step4
+
+
+@pytest.mark.parametrize(("sent", "name"), [
+    ("push(direction=right, distance_m=0.1)", "push"), ("hold", "hold"), ("(stop)", None),
+    ("(none)", None),
+])
+def test_sent_name(sent: str, name: str | None) -> None:
+    assert sent_name(sent) == name
+
+
+def test_stop_fallback_is_not_mistaken_for_clipping(run_dir: Path) -> None:
+    _, steps, _, _ = load_run_folder(run_dir)
+    stop = steps[2].model_copy(update={
+        "decision": steps[2].decision.model_copy(update={"action": "(stop)"}),
+        "result": steps[2].result.model_copy(update={"sent": "(stop)", "success": True,
+                                                     "error": None}),
+    })
+    lines = (run_dir / "steps.jsonl").read_text().splitlines(keepends=True)
+    lines[2] = stop.model_dump_json() + "\n"
+    (run_dir / "steps.jsonl").write_text("".join(lines))
+    page = render_report(run_dir)
+    step3 = _step_html(page, 3)
+    assert "the robot was stopped (the profile has no safe action)" in step3
+    assert "clipped" not in step3 and "differs from decision" not in step3
+    assert '<span class="act muted">(stop)</span>' in page
 
 
 def test_frames_are_embedded_as_data_uris(run_dir: Path) -> None:

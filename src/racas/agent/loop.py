@@ -10,6 +10,7 @@ from racas.agent.actions import TASK_COMPLETE
 from racas.agent.calls import CallLog
 from racas.agent.controller import Controller, StepContext
 from racas.agent.events import EpisodeListener
+from racas.agent.gate import ActionGate
 from racas.agent.memory import Memory
 from racas.agent.monitors import Monitors
 from racas.agent.outcome import Outcome, result_record, step_summary_text, summarise
@@ -28,8 +29,10 @@ class Episode:
 
     def __init__(self, config: RunConfig, adapter: RobotAdapter,
                  providers: dict[str, ModelProvider], recorder: RunRecorder,
-                 listener: EpisodeListener | None = None):
+                 listener: EpisodeListener | None = None, gate: ActionGate | None = None):
         self.cfg, self.adapter, self.recorder = config, adapter, recorder
+        mode = "dry_run" if config.run.dry_run else "approve" if config.run.approve else "execute"
+        self.gate = gate or ActionGate(adapter, mode)
         self.listener = listener or EpisodeListener()
         run, profile = config.run, config.profile
         self.actions = list(profile.actions) + ([TASK_COMPLETE] if config.task.allow_task_complete else [])
@@ -145,7 +148,7 @@ class Episode:
             await self._curate(note)
             return
         self.listener.on_phase(record.step, f"executing {action.text()} (curator working)")
-        result, _ = await asyncio.gather(asyncio.to_thread(self.adapter.execute, action),
+        result, _ = await asyncio.gather(asyncio.to_thread(self.gate.run, action),
                                          self._curate(note))
         record.result = result_record(result)
         self.listener.on_result(record.step, record.result)
@@ -158,6 +161,8 @@ class Episode:
         return bool(self.adapter.check_success(self.cfg.task.success.check))
 
     def _finished(self, record: StepRecord, outcome: Outcome) -> bool:
+        finished = self.adapter.finished()
+        outcome.environment = finished or outcome.environment
         if record.success:
             return outcome.end("success", "the success check passed", success=True)
         if record.decision.action == TASK_COMPLETE.name:
@@ -165,9 +170,7 @@ class Episode:
             ok = record.success if check else True
             return outcome.end("task_complete", "the Controller declared the task complete"
                                + ("" if check else " (no automatic check: self-reported)"), success=ok)
-        finished = self.adapter.finished()
         if finished:
-            outcome.environment = finished
             return outcome.end("environment_finished", finished, success=record.success)
         return False
 

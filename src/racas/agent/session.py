@@ -33,7 +33,7 @@ def build_providers(cfg: RunConfig) -> dict[str, ModelProvider]:
 
 async def run_episode(cfg: RunConfig, listener: EpisodeListener | None = None,
                       providers: dict[str, ModelProvider] | None = None,
-                      adapter: RobotAdapter | None = None) -> Outcome:
+                      adapter: RobotAdapter | None = None, gate_io: dict | None = None) -> Outcome:
     """Run one episode end to end and return its outcome (``outcome.summary`` is written)."""
     providers = providers or build_providers(cfg)
     adapter = adapter or create_adapter(cfg.profile)
@@ -48,7 +48,10 @@ async def run_episode(cfg: RunConfig, listener: EpisodeListener | None = None,
         except (RacasError, OSError) as exc:
             adapter.stop()
             return _setup_fault(cfg, recorder, exc, listener)
-        return await Episode(cfg, adapter, providers, recorder, listener).run()
+        episode = Episode(cfg, adapter, providers, recorder, listener)
+        for key, fn in (gate_io or {}).items():  # the CLI's prompt/print for approval mode
+            setattr(episode.gate, key, fn)
+        return await episode.run()
     finally:
         adapter.stop()
         adapter.close()

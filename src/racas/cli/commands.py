@@ -39,6 +39,18 @@ def _apply_overrides(cfg: RunConfig, max_steps, seed, out, models: dict[str, str
 
 
 def run_and_report(cfg: RunConfig, display: bool) -> int:
+    from racas.cli.estop import registered
+
+    with registered(f"{cfg.profile.name}/{cfg.task.name}"):
+        return _run_and_report(cfg, display and not cfg.run.approve)
+
+
+def _gate_io() -> dict:
+    return {"ask": lambda prompt: console.input(f"[bold yellow]{prompt}[/]"),
+            "echo": lambda text: console.print(text, markup=False, highlight=False)}
+
+
+def _run_and_report(cfg: RunConfig, display: bool) -> int:
     from racas.agent.session import run_episode
     from racas.cli.display import LiveDisplay
 
@@ -49,13 +61,15 @@ def run_and_report(cfg: RunConfig, display: bool) -> int:
     if cfg.run.models.monitor.provider == "oracle":
         console.print("  [yellow]perception is SIMULATED: the Monitors answer from the simulator's "
                       "ground truth, not from a vision model[/]")
+    if cfg.run.dry_run:
+        console.print("  [yellow]DRY RUN: actions are printed, never sent[/]")
     listener = LiveDisplay(console, cfg.task.max_steps) if display else None
     try:
         if listener:
             with listener:
-                outcome = asyncio.run(run_episode(cfg, listener))
+                outcome = asyncio.run(run_episode(cfg, listener, gate_io=_gate_io()))
         else:
-            outcome = asyncio.run(run_episode(cfg))
+            outcome = asyncio.run(run_episode(cfg, gate_io=_gate_io()))
     except KeyboardInterrupt:
         err_console.print("[yellow]interrupted: robot stopped, record closed[/]")
         return EXIT_FAULT
@@ -91,11 +105,17 @@ def _write_report(run_dir: Path) -> None:
 @click.option("--memory-mode", type=click.Choice(["curated", "append", "none"]))
 @click.option("--policy", type=click.Choice(["racas", "random"]))
 @click.option("--real", is_flag=True, help="allow driving real hardware")
+@click.option("--approve", is_flag=True, help="show each action and send it only after you answer yes")
+@click.option("--dry-run", is_flag=True, help="print the exact messages each action would send; send nothing")
 @click.option("--no-display", is_flag=True, help="plain output instead of the live display")
 def run(run_file, max_steps, seed, out, controller, monitor, curator, memory_mode, policy, real,
-        no_display):
+        approve, dry_run, no_display):
     """Run one episode of RUN_FILE. Exit 0 achieved, 1 not achieved, 2 bad input, 3 fault."""
     overrides = {}
+    if approve:
+        overrides["approve"] = True
+    if dry_run:
+        overrides["dry_run"] = True
     if memory_mode:
         overrides["memory.mode"] = memory_mode
     if policy:
@@ -171,3 +191,15 @@ def init(name, parent):
         sys.exit(EXIT_BAD_INPUT)
     console.print(f"created {folder}: edit robot.md, actions.json and profile.yaml, then "
                   f"`racas validate {folder}` and `racas run {folder / 'run.yaml'}`")
+
+
+@cli.command()
+def stop():
+    """E-stop: halt every running `racas run` on this machine (robot first, then the record)."""
+    from racas.cli.estop import stop_all
+
+    stopped = stop_all()
+    for pid, label in stopped:
+        console.print(f"stop sent to {label} (pid {pid})")
+    if not stopped:
+        console.print("no racas run is active")

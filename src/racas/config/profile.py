@@ -215,6 +215,16 @@ class AdapterSettings(BaseModel):
         return dict(self.model_extra or {})
 
 
+class SafetyLimits(Strict):
+    """Limits every adapter enforces in code, whatever the models say."""
+
+    max_action_duration_s: float = Field(default=10.0, gt=0, description="no single action lasts longer")
+    speed_cap: float = Field(
+        default=1.0, gt=0, le=1.0,
+        description="global cap as a fraction of each adapter's declared maximum speed/thrust")
+    link_timeout_s: float = Field(default=3.0, gt=0, description="a silent link for this long is a fault")
+
+
 class ProfileFile(Strict):
     """``profile.yaml``."""
 
@@ -229,6 +239,7 @@ class ProfileFile(Strict):
     prompts: dict[str, str] = Field(
         default_factory=dict, description="template name -> file (relative to the profile)"
     )
+    safety: SafetyLimits = Field(default_factory=SafetyLimits)
 
     @field_validator("cameras")
     @classmethod
@@ -258,6 +269,7 @@ class RobotProfile(BaseModel):
     cameras: list[CameraDef]
     adapter: AdapterSettings
     safe_action: str | None
+    safety: SafetyLimits = Field(default_factory=SafetyLimits)
     prompt_overrides: dict[str, str] = Field(default_factory=dict, description="name -> template text")
 
     def action(self, name: str) -> ActionDef | None:
@@ -312,5 +324,6 @@ def load_profile(folder: Path | str) -> RobotProfile:
         cameras=spec.cameras,
         adapter=spec.adapter,
         safe_action=spec.safe_action,
+        safety=spec.safety,
         prompt_overrides=overrides,
     )

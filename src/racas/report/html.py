@@ -127,7 +127,14 @@ class StepView:
     flags: list[tuple[str, str]] = field(default_factory=list)  # (css class, label)
     status: str = "ok"
     memory_changed: bool = True
-    changed_by_adapter: bool = False
+    sent_name: str | None = None  # the action really sent; None when nothing was
+    changes: dict[str, str] = field(default_factory=dict)  # parameter -> how the adapter changed it
+
+    @property
+    def changed_by_adapter(self) -> bool:
+        return bool(self.changes) or (
+            self.sent_name is not None and self.sent_name != self.record.decision.action
+        )
 
 
 def _frame_uri(run_dir: Path, rel: str | None) -> tuple[str | None, str | None]:
@@ -158,7 +165,7 @@ def _flags(record: StepRecord, changed_by_adapter: bool) -> list[tuple[str, str]
         flags.append(("bad", "fault"))
     if record.decision.fallback:
         flags.append(("bad", "fallback"))
-    if record.decision.attempts > 1:
+    if record.decision.attempts > 1 and not record.decision.fallback:
         flags.append(("warn", "retry"))
     if changed_by_adapter:
         flags.append(("warn", "clipped"))
@@ -169,6 +176,30 @@ def _flags(record: StepRecord, changed_by_adapter: bool) -> list[tuple[str, str]
     return flags
 
 
+def sent_name(sent: str) -> str | None:
+    """The action name in ``ResultRecord.sent`` (``"push(distance_m=0.1)"`` -> ``"push"``).
+
+    Markers such as ``"(stop)"`` or ``"(none)"`` mean no profile action was sent: ``None``.
+    """
+    if sent.startswith("("):
+        return None
+    return sent.split("(", 1)[0].strip()
+
+
+def _changes(record: StepRecord, name: str | None) -> dict[str, str]:
+    """How the adapter changed the decided parameters (clipping, defaults), per parameter."""
+    result, decided = record.result, record.decision.parameters
+    if result is None or name != record.decision.action:
+        return {}
+    changes = {k: "added" for k in result.sent_parameters if k not in decided}
+    changes.update({
+        k: f"decided {_json(v)}" for k, v in decided.items()
+        if k in result.sent_parameters and result.sent_parameters[k] != v
+    })
+    changes.update({k: "dropped" for k in decided if k not in result.sent_parameters})
+    return changes
+
+
 def _step_views(run_dir: Path, steps: list[StepRecord]) -> list[StepView]:
     views: list[StepView] = []
     previous_memory: str | None = None
@@ -177,15 +208,12 @@ def _step_views(run_dir: Path, steps: list[StepRecord]) -> list[StepView]:
         for obs in record.observations:
             uri, missing = _frame_uri(run_dir, obs.frame)
             frames.append(Frame(obs.camera, obs.answer, obs.simulated, obs.frame, uri, missing))
-        result = record.result
-        changed = result is not None and (
-            result.sent != record.decision.action
-            or result.sent_parameters != record.decision.parameters
-        )
-        views.append(StepView(
-            record=record, frames=frames, flags=_flags(record, changed), status=_status(record),
-            memory_changed=record.memory != previous_memory, changed_by_adapter=changed,
-        ))
+        name = sent_name(record.result.sent) if record.result is not None else None
+        view = StepView(record=record, frames=frames, status=_status(record),
+                        memory_changed=record.memory != previous_memory, sent_name=name,
+                        changes=_changes(record, name))
+        view.flags = _flags(record, view.changed_by_adapter)
+        views.append(view)
         previous_memory = record.memory
     return views
 
@@ -225,9 +253,11 @@ def _header(
     """What the header shows; without a summary, as much as the config and steps tell."""
     cfg = config or {}
     simulated_obs = any(o.simulated for s in steps for o in s.observations)
+    task_text = (cfg.get("task") or {}).get("text")
     if summary is not None:
         return {
             "run_id": summary.run_id, "profile": summary.profile, "task": summary.task,
+            "task_text": task_text,
             "models": summary.models, "memory_mode": summary.memory_mode,
             "totals": summary.totals, "steps": summary.steps,
             "wall_time_s": summary.wall_time_s, "derived": False,
@@ -239,7 +269,7 @@ def _header(
     return {
         "run_id": None,
         "profile": (cfg.get("profile") or {}).get("name"),
-        "task": (cfg.get("task") or {}).get("text"),
+        "task": (cfg.get("task") or {}).get("name"), "task_text": task_text,
         "models": _models_from_config(config),
         "memory_mode": ((cfg.get("run") or {}).get("memory") or {}).get("mode"),
         "totals": totals_from_steps(steps), "steps": len(steps),

@@ -12,6 +12,7 @@ adapters = Registry(
     "racas.robots",
     {
         "fake": "racas.robots.fake:FakeRobot",
+        "mujoco": "racas.robots.mujoco:MujocoRobot",
         "gymnasium": "racas.robots.gymnasium_adapter:GymnasiumRobot",
     },
 )

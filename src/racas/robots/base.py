@@ -114,6 +114,14 @@ class RobotAdapter(ABC):
         ``success=False`` with the reason. Raise AdapterError only for link/hardware faults.
         """
 
+    def preview(self, action: ActionCall) -> list[str]:
+        """The exact messages ``execute(action)`` would send, one per line, without any I/O.
+
+        Used by dry-run and approval modes. Adapters that speak a protocol should list the
+        real messages (topic + payload, MAVLink message + fields, rate and duration).
+        """
+        return [action.text()]
+
     def check_success(self, check: dict[str, Any] | None) -> bool:
         """Whether the task's machine check holds now. Default: no automatic check."""
         return False

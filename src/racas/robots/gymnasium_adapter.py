@@ -279,7 +279,8 @@ class GymnasiumRobot(RobotAdapter):
     def describe(self) -> str:
         """The current state in words (the ``describe`` hook, or the raw observation)."""
         if self._describe is None:
-            return f"Observation: {self._observation!r}."
+            text = repr(self._observation)  # e.g. an image observation: keep the text short
+            return f"Observation: {text if len(text) <= 300 else text[:297] + '...'}."
         return str(self._describe(self._require_env(), self._observation, self._info))
 
     def capture(self) -> dict[str, Frame]:
@@ -315,6 +316,14 @@ class GymnasiumRobot(RobotAdapter):
             note += "; episode over" + (" (time limit)" if self.truncated else "")
         return ActionResult(sent, True, duration_s=time.perf_counter() - start, note=note)
 
+    def preview(self, action: ActionCall) -> list[str]:
+        index = self.settings.action_map.get(action.name)
+        env = self.settings.env_id or self.settings.entry_point
+        if index is None:
+            return [f"(nothing: {action.name!r} is not in adapter.action_map)"]
+        return [f"env.step({index}) on {env} (action {action.name!r}, parameters ignored)"
+                if action.parameters else f"env.step({index}) on {env} (action {action.name!r})"]
+
     def check_success(self, check: dict[str, Any] | None) -> bool:
         """``{type: adapter}`` uses the profile's success rule; any other check is a rule."""
         if check is None:
@@ -330,6 +339,7 @@ class GymnasiumRobot(RobotAdapter):
         return rule.holds(self.total_reward, self.over)
 
     def finished(self) -> str | None:
+        """The outcome once the env terminated or truncated; "won" follows ``success``."""
         if not self.over:
             return None
         verdict = "you won" if self.settings.success.holds(self.total_reward, True) \

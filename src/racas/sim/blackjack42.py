@@ -162,7 +162,11 @@ def describe(env: gym.Env, observation: Any = None, info: dict | None = None) ->
     mine = ", ".join(c[0] for c in game.player)
     total = game.value(game.player)
     if not game.done:
-        return (f"Your cards: {mine} (sum {total}). Dealer shows: {game.dealer[0][0]}; "
+        # Aces are given both ways: the counted total would leak whether 11 fits the target.
+        hard = sum(card_value(c) for c in game.player)
+        soft = f", or {hard + 10} with an ace counted as 11" if any(
+            c[0] == "A" for c in game.player) else ""
+        return (f"Your cards: {mine} (sum {hard}{soft}). Dealer shows: {game.dealer[0][0]}; "
                 "the dealer's second card is face down.")
     dealer = ", ".join(c[0] for c in game.dealer)
     bust = " - bust, over the target" if total > game.target else ""

@@ -13,7 +13,7 @@ models:
       rules:
         - match: "visual question"
           reply: "Which cards do I hold, and which card does the dealer show? Read every card's rank."
-        - match: "\\(sum ([0-9]|[12][0-9]|3[0-5])\\)"
+        - match: "\\(sum ([0-9]|[12][0-9]|3[0-5])\\b"   # the total with aces as 1
           reply: '{"reasoning": "My total is below 36: take a card.", "action": {"name": "hit", "parameters": {}}}'
       default: '{"reasoning": "My total is 36 or more: stop here.", "action": {"name": "stick", "parameters": {}}}'
   monitor: oracle

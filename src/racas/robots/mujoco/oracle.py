@@ -55,10 +55,10 @@ class Search:
         try:
             if self.checks.holds(check):
                 return 0
-            spec, _, _ = self.checks.parse(check)
+            spec, body, _ = self.checks.parse(check)
             if not isinstance(spec, DistanceCheck):
                 return self._bfs(start, check, max_depth, None)
-            reach = self._max_reach(start)
+            reach = self._max_reach(start, body)
             if reach <= 0:
                 return None
             bound = max(1, math.ceil((self.checks.distance(check) - spec.threshold) / reach))
@@ -71,10 +71,9 @@ class Search:
         finally:
             self._restore(start)
 
-    def _max_reach(self, start: Node) -> float:
+    def _max_reach(self, start: Node, body: int) -> float:
         """Largest displacement of the checked body by one action (x1.5 for safety)."""
         best = 0.0
-        body = self.checks.parse(self._check)[1] if hasattr(self, "_check") else self.body
         for action in self.actions:
             self._restore(start)
             before = self.scene.data.xpos[body].copy()

@@ -1,0 +1,57 @@
+# Dingo in simulation (the paper's Isaac Sim setting, rebuilt in MuJoCo): a differential-drive
+# base in a 20 x 30 m warehouse with shelving rows, pallets and a red fire extinguisher that
+# is placed by seed and never visible from the start pose. Three 640x480 cameras.
+name: dingo_warehouse
+description_file: robot.md
+actions_file: actions.json
+cameras:
+  - name: front
+    description: forward-facing camera on the mast, 0.35 m above the floor, about 75 deg wide
+    resolution: [640, 480]
+    source: front
+  - name: left
+    description: camera facing the robot's left side (90 deg left of forward)
+    resolution: [640, 480]
+    source: left
+  - name: right
+    description: camera facing the robot's right side (90 deg right of forward)
+    resolution: [640, 480]
+    source: right
+safe_action: null
+adapter:
+  type: mujoco
+  scene: scene.xml
+  settle_on_reset_s: 0.3
+  render: {shadows: false, reflections: false, skybox: false}
+  actions:
+    # wheel speeds in rad/s (wheel radius 0.05 m, track 0.47 m); ~1 m and ~45 deg per action
+    move_forward:  {ctrl: {left_wheel: 10.0, right_wheel: 10.0}, duration_s: 2.3, settle_s: 0.5}
+    move_backward: {ctrl: {left_wheel: -10.0, right_wheel: -10.0}, duration_s: 2.3, settle_s: 0.5}
+    rotate_left:   {ctrl: {left_wheel: -3.85, right_wheel: 3.85}, duration_s: 1.0, settle_s: 0.4}
+    rotate_right:  {ctrl: {left_wheel: 3.85, right_wheel: -3.85}, duration_s: 1.0, settle_s: 0.4}
+  proprioception: {body: base, frame: start}
+  objects:
+    - {name: fire extinguisher, bodies: [extinguisher]}
+    - {name: shelving rack with cartons, bodies: ["rack_*"]}
+    - {name: pallet with cartons, bodies: ["pallet_*"]}
+    - {name: forklift, bodies: [forklift]}
+    - {name: blue barrel, bodies: ["barrel_*"]}
+    - {name: traffic cone, bodies: ["cone_*"]}
+  randomize:
+    placements:
+      # the extinguisher: one of these spots (aisle ends, walls, open areas), jittered
+      - body: extinguisher
+        choices: [[-9.5, 12.5], [9.5, -8.0], [0.0, 14.5], [-4.3, 0.5], [4.3, -4.0],
+                  [-9.4, -6.0], [9.4, 4.0], [-0.2, -14.4], [-2.2, -9.7], [6.5, 7.7],
+                  [-8.0, 14.4], [2.1, 12.0], [-4.3, -7.0], [0.0, 3.0]]
+        x: [-0.3, 0.3]
+        y: [-0.3, 0.3]
+        yaw_deg: [-180, 180]
+      - body: base
+        x: [-9.4, 9.4]
+        y: [-14.4, 14.4]
+        yaw_deg: [-180, 180]
+    clearance_m: 0.15
+    hidden: [fire extinguisher]
+    min_distance: [{body: base, target: fire extinguisher, minimum: 6.0}]
+  oracle: {body: base, position_step_m: 0.35, yaw_step_deg: 45}

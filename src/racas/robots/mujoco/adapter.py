@@ -1,0 +1,178 @@
+"""The generic MuJoCo adapter: any MJCF scene, everything robot-specific declared in the profile."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from PIL import Image
+
+from racas.errors import AdapterError, ConfigError
+from racas.robots.base import ActionCall, ActionResult, Frame, RobotAdapter
+from racas.robots.mujoco._gl import BACKEND
+from racas.robots.mujoco.checks import Checks
+from racas.robots.mujoco.motion import Motion
+from racas.robots.mujoco.oracle import Search
+from racas.robots.mujoco.placement import Placer
+from racas.robots.mujoco.proprio import Reporter
+from racas.robots.mujoco.render import Cameras
+from racas.robots.mujoco.scene import Scene
+from racas.robots.mujoco.settings import MujocoSettings
+
+
+class MujocoRobot(RobotAdapter):
+    """A simulated robot in a MuJoCo world (``adapter: {type: mujoco, scene: ..., ...}``).
+
+    The profile's ``adapter`` block (:class:`MujocoSettings`) names the MJCF file and declares
+    each action as actuator targets held for a time then braked, the tracked joints with their
+    limits, proprioception, the named objects the oracle perception reports, the seeded start
+    randomisation and an optional current. Frames carry ``meta["ground_truth"]`` from
+    segmentation (SIMULATION ONLY). ``duration_s`` in results is simulated time.
+
+    Example::
+
+        with create_adapter(load_profile("profiles/dingo_warehouse")) as robot:
+            robot.reset(seed=3)
+            frames = robot.capture()
+            result = robot.execute(ActionCall("move_forward"))
+            done = robot.check_success({"type": "distance", "threshold": 1.0})
+    """
+
+    Settings = MujocoSettings
+    settings: MujocoSettings
+
+    def __init__(self, profile, settings: MujocoSettings):
+        super().__init__(profile, settings)
+        self.where = str(profile.root / "profile.yaml")
+        self.scene: Scene | None = None  # public for tests and tools (model/data)
+        self.seed: int | None = None
+        self.start_tries = 0
+
+    # -- life cycle --
+    def connect(self) -> None:
+        if self.scene is not None:
+            return
+        s = self.settings
+        scene = Scene(self.profile.root / s.scene, s, self.where)
+        self._check_action_names()
+        self.motion = Motion(scene, s)
+        self.render = Cameras(scene, self.profile.cameras, s.render)
+        self.reporter = Reporter(scene, s.proprioception, self.motion)
+        self.checks = Checks(scene, self.render, s)
+        self.placer = Placer(scene, s.randomize) if s.randomize else None
+        hidden = s.randomize.hidden if s.randomize else []
+        self.hidden = [scene.target(name, f"randomize.hidden[{i}]") for i, name in enumerate(hidden)]
+        self.scene = scene
+
+    def _check_action_names(self) -> None:
+        declared, profiled = set(self.settings.actions), set(self.profile.action_names)
+        problems = [f"adapter.actions: no spec for profile action {n!r}; expected an entry "
+                    "with ctrl/increment/set and duration_s or steps"
+                    for n in sorted(profiled - declared)]
+        problems += [f"adapter.actions.{n}: not an action in actions.json "
+                     f"(actions: {sorted(profiled)})" for n in sorted(declared - profiled)]
+        if problems:
+            raise ConfigError(self.where, problems)
+
+    def _require(self) -> Scene:
+        if self.scene is None:
+            raise AdapterError("the MuJoCo adapter is not connected; call connect() first")
+        if self.seed is None:
+            self.seed = 0
+            self._start(0)
+        return self.scene
+
+    def reset(self, seed: int) -> None:
+        """Re-randomise from ``seed``: same seed, same start state (and same current)."""
+        if self.scene is None:
+            self.connect()
+        self.seed = seed
+        self._start(seed)
+
+    def _start(self, seed: int) -> None:
+        scene = self.scene
+        assert scene is not None
+        scene.reset()
+        self.motion.reset(seed)
+        if self.placer is None:
+            self._settle()
+            self.start_tries = 1
+        else:
+            rng = np.random.default_rng(seed)
+            self.start_tries = self.placer.place(rng, self._settle, self._nothing_hidden_visible)
+        self.reporter.mark_start()
+
+    def _settle(self) -> None:
+        self.motion.apply_tracker()
+        dt = self.scene.model.opt.timestep
+        self.motion.advance(round(self.settings.settle_on_reset_s / dt))
+
+    def _nothing_hidden_visible(self) -> bool:
+        return all(self.render.share(v.name, inst, full=True) == 0.0
+                   for inst in self.hidden for v in self.render.views)
+
+    # -- observe --
+    def capture(self) -> dict[str, Frame]:
+        self._require()
+        frames = {}
+        for view in self.render.views:
+            image = Image.fromarray(self.render.rgb(view.name))
+            meta: dict[str, Any] = {"simulated": True, "backend": BACKEND}
+            if self.settings.render.ground_truth:
+                meta["ground_truth"] = self.render.ground_truth(view.name)
+            frames[view.name] = Frame(view.name, image, meta=meta)
+        return frames
+
+    def proprioception(self) -> str:
+        self._require()
+        return self.reporter.text()
+
+    # -- act --
+    def execute(self, action: ActionCall) -> ActionResult:
+        self._require()
+        start = time.perf_counter()
+        if action.name not in self.settings.actions:
+            return ActionResult(action, False, error=f"unknown action {action.name!r}; expected "
+                                f"one of {sorted(self.settings.actions)}")
+        self.motion.stop_requested.clear()
+        sent = ActionCall(action.name)  # parameters are not used by declared actions
+        before, tracker = self.reporter.pose(), dict(self.motion.tracker)
+        outcome = self.motion.run(action.name)
+        if outcome.refused:
+            return ActionResult(sent, False, duration_s=0.0, error=outcome.refused,
+                                note="nothing moved")
+        note = self.reporter.change(before, tracker)
+        note += f" ({outcome.sim_s:.2f} s simulated, {time.perf_counter() - start:.2f} s wall)"
+        if outcome.stopped:
+            return ActionResult(sent, False, outcome.sim_s, error="cut short by a stop request",
+                                note=note)
+        return ActionResult(sent, True, outcome.sim_s, note=note)
+
+    def check_success(self, check: dict[str, Any] | None) -> bool:
+        if not check:
+            return False
+        self._require()
+        return self.checks.holds(check)
+
+    def oracle_min_steps(self, check: dict[str, Any], max_depth: int = 25) -> int | None:
+        """Fewest actions that satisfy ``check`` from the current state (BFS in the simulator,
+        revisits pruned by a coarse pose key); None when not found within ``max_depth``.
+        The state is restored afterwards."""
+        self._require()
+        search = Search(self.scene, self.motion, self.checks, self.settings.oracle,
+                        self.settings.proprioception.body)
+        return search.min_steps(check, max_depth)
+
+    def stop(self) -> None:
+        if self.scene is None:
+            return
+        self.motion.stop_requested.set()
+        self.motion.brake()
+
+    def close(self) -> None:
+        if self.scene is None:
+            return
+        self.render.close()
+        self.scene = None
+        self.seed = None
