@@ -41,7 +41,8 @@ class Episode:
         self.controller = Controller(providers["controller"], profile, config.task, self.actions,
                                      prompts, self.calls, profile.safe_action)
         self.monitors = Monitors(providers["monitor"], profile, prompts, self.calls,
-                                 run.self_consistency, merger=providers["controller"])
+                                 run.self_consistency, merger=providers["controller"],
+                                 sequential=run.sequential)
         self.memory = Memory(run.memory, prompts, self.calls, providers.get("curator"),
                              config.memory_file)
         self.rng = random.Random(run.seed)
@@ -148,8 +149,11 @@ class Episode:
             await self._curate(note)
             return
         self.listener.on_phase(record.step, f"executing {action.text()} (curator working)")
-        result, _ = await asyncio.gather(asyncio.to_thread(self.gate.run, action),
-                                         self._curate(note))
+        if self.cfg.run.sequential:  # the authors' order: curate, then execute
+            await self._curate(note)
+            result = await asyncio.to_thread(self.gate.run, action)
+        else:
+            result, _ = await asyncio.gather(asyncio.to_thread(self.gate.run, action), self._curate(note))
         record.result = result_record(result)
         self.listener.on_result(record.step, record.result)
 

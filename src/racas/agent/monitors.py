@@ -20,15 +20,20 @@ class Monitors:
     """
 
     def __init__(self, provider: ModelProvider, profile: RobotProfile, prompts: Prompts,
-                 calls: CallLog, self_consistency: int = 1, merger: ModelProvider | None = None):
+                 calls: CallLog, self_consistency: int = 1, merger: ModelProvider | None = None,
+                 sequential: bool = False):
         self.provider, self.profile, self.prompts, self.calls = provider, profile, prompts, calls
         self.n = self_consistency
         self.merger = merger or provider
         self.simulated = provider.spec.provider == "oracle"
+        self.sequential = sequential
 
     async def observe(self, query: str, frames: dict[str, Frame]) -> list[Observation]:
         cams = [c for c in self.profile.cameras if c.name in frames]
-        answers = await asyncio.gather(*(self._camera(c, frames[c.name], query) for c in cams))
+        if self.sequential:
+            answers = [await self._camera(c, frames[c.name], query) for c in cams]
+        else:
+            answers = await asyncio.gather(*(self._camera(c, frames[c.name], query) for c in cams))
         return [Observation(camera=c.name, answer=a, simulated=self.simulated)
                 for c, a in zip(cams, answers, strict=True)]
 

@@ -89,6 +89,8 @@ class RunFile(Strict):
     step_timeout_s: float = Field(default=300.0, gt=0, description="deadline for one whole step")
     prices: dict[str, Price] = Field(default_factory=dict, description="model name -> price")
     real: bool = Field(default=False, description="explicit opt-in to drive real hardware")
+    sequential: bool = Field(
+        default=False, description="the paper code's strictly sequential ordering (latency studies only)")
     approve: bool = Field(default=False, description="ask the operator before every action")
     dry_run: bool = Field(default=False, description="print what each action would send; send nothing")
 

@@ -17,6 +17,7 @@ providers = Registry(
         "scripted": "racas.models.scripted:ScriptedProvider",
         "openai": "racas.models.openai_provider:OpenAIProvider",
         "oracle": "racas.models.oracle:OracleProvider",
+        "local": "racas.models.local:LocalProvider",
     },
 )
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import numpy as np
@@ -131,7 +130,6 @@ class MujocoRobot(RobotAdapter):
     # -- act --
     def execute(self, action: ActionCall) -> ActionResult:
         self._require()
-        start = time.perf_counter()
         if action.name not in self.settings.actions:
             return ActionResult(action, False, error=f"unknown action {action.name!r}; expected "
                                 f"one of {sorted(self.settings.actions)}")
@@ -143,7 +141,6 @@ class MujocoRobot(RobotAdapter):
             return ActionResult(sent, False, duration_s=0.0, error=outcome.refused,
                                 note="nothing moved")
         note = self.reporter.change(before, tracker)
-        note += f" ({outcome.sim_s:.2f} s simulated, {time.perf_counter() - start:.2f} s wall)"
         if outcome.stopped:
             return ActionResult(sent, False, outcome.sim_s, error="cut short by a stop request",
                                 note=note)
