@@ -21,11 +21,13 @@ from racas.agent.session import run_episode
 from racas.config.run import ModelSpec, load_run
 from racas.models.scripted import ScriptedProvider
 
-ACTION = json.dumps({"reasoning": "scan", "action": {"name": "rotate_left", "parameters": {"angle_deg": 45}}})
+ACTION = json.dumps({"reasoning": "scan", "action": {"name": "rotate_left", "parameters": {"angle_deg": 45}},
+                     "next_query": "Is the ball visible now?"})
+MODES = {"sequential": {"sequential": True}, "racas": {}, "fused": {"fused": True}}
 CAMERAS = ["front", "left", "right", "rear"]
 
 
-def write_setup(folder: Path, cameras: int, execute_s: float, sequential: bool, steps: int) -> Path:
+def write_setup(folder: Path, cameras: int, execute_s: float, mode: str, steps: int) -> Path:
     names = CAMERAS[:cameras]
     (folder / "robot.md").write_text("A test rover.")
     (folder / "actions.json").write_text(json.dumps({"actions": [
@@ -38,8 +40,7 @@ def write_setup(folder: Path, cameras: int, execute_s: float, sequential: bool, 
     (folder / "task.yaml").write_text(yaml.safe_dump({
         "text": "Find the ball.", "success": {"description": "never"}, "max_steps": steps}))
     run = folder / "run.yaml"
-    run.write_text(yaml.safe_dump({"profile": ".", "task": "task.yaml", "output": "runs",
-                                   "sequential": sequential,
+    run.write_text(yaml.safe_dump({"profile": ".", "task": "task.yaml", "output": "runs", **MODES[mode],
                                    "models": {"controller": "scripted", "monitor": "scripted"}}))
     return run
 
@@ -49,9 +50,9 @@ def provider(latency: float, reply: str | None = None) -> ScriptedProvider:
     return ScriptedProvider(spec, function=(lambda m, s: reply if s is not None else "query?"))
 
 
-async def mean_step(cameras: int, latency: float, execute_s: float, sequential: bool, steps: int) -> float:
+async def mean_step(cameras: int, latency: float, execute_s: float, mode: str, steps: int) -> float:
     with tempfile.TemporaryDirectory() as tmp:
-        cfg = load_run(write_setup(Path(tmp), cameras, execute_s, sequential, steps))
+        cfg = load_run(write_setup(Path(tmp), cameras, execute_s, mode, steps))
         providers = {"controller": provider(latency, ACTION), "monitor": provider(latency),
                      "curator": provider(latency)}
         outcome = await run_episode(cfg, providers=providers)
@@ -67,13 +68,16 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=3)
     args = parser.parse_args()
     print(f"L = {args.latency:g} s per model call, E = {args.execute:g} s per execution, {args.steps} steps")
-    print(f"{'cameras':>7} | {'sequential':>10} | {'racas':>8} | {'speed-up':>8} | {'expected seq/racas':>18}")
+    print("fused: the action reply also writes the next query (the first step still makes a query call)")
+    print(f"{'cameras':>7} | {'sequential':>10} | {'racas':>8} | {'fused':>8} | {'speed-up':>8} | expected seq/racas/fused")
     for cameras in (1, 3, 4):
-        seq = asyncio.run(mean_step(cameras, args.latency, args.execute, True, args.steps))
-        con = asyncio.run(mean_step(cameras, args.latency, args.execute, False, args.steps))
+        seq, con, fus = (asyncio.run(mean_step(cameras, args.latency, args.execute, mode, args.steps))
+                         for mode in MODES)
         exp_seq = (3 + cameras) * args.latency + args.execute
         exp_con = 3 * args.latency + max(args.latency, args.execute)
-        print(f"{cameras:>7} | {seq:>9.2f}s | {con:>7.2f}s | {seq / con:>7.2f}x | {exp_seq:>8.2f}s / {exp_con:.2f}s")
+        exp_fus = 2 * args.latency + max(args.latency, args.execute)
+        print(f"{cameras:>7} | {seq:>9.2f}s | {con:>7.2f}s | {fus:>7.2f}s | {seq / con:>7.2f}x | "
+              f"{exp_seq:.2f}s / {exp_con:.2f}s / {exp_fus:.2f}s (steady state)")
 
 
 if __name__ == "__main__":

@@ -237,3 +237,16 @@ async def test_time_limit(tmp_path):
     outcome = await run(cfg)
     assert outcome.summary.stop_reason == "time_limit"
     assert time.perf_counter() - start < 2
+
+
+async def test_fused_mode_skips_the_query_call_after_the_first_step(tmp_path):
+    fused = json.dumps({"reasoning": "scan", "action": {"name": "rotate_left", "parameters": {"angle_deg": 45}},
+                        "next_query": "Is the ball now on the left?"})
+    controller = scripted(controller_fn(fused))
+    cfg = config(tmp_path, task={"max_steps": 3}, run={"fused": True})
+    outcome = await run(cfg, controller=controller)
+    steps = read_steps(outcome, cfg)
+    purposes = [[c["purpose"] for c in s["calls"] if c["role"] == "controller"] for s in steps]
+    assert purposes == [["query", "action"], ["action"], ["action"]]
+    assert steps[1]["query"] == "Is the ball now on the left?"
+    assert "next_query" in controller.calls[1][-1].text

@@ -16,13 +16,14 @@ TASK_COMPLETE = ActionDef(
 )
 
 
-def action_schema(actions: list[ActionDef]) -> dict[str, Any]:
+def action_schema(actions: list[ActionDef], next_query: bool = False) -> dict[str, Any]:
     """``{"reasoning": str, "action": {"name": <enum>, "parameters": {...}}}``.
 
     One ``anyOf`` branch per action, so a schema-constrained decoder can only produce a
     defined name with that action's own parameters. Every property is required and no extra
     keys are allowed (OpenAI strict mode's rules); bounds are repeated for constrained
     decoders and checked again in :func:`validate_choice` whatever the server did.
+    With ``next_query`` (fused mode) the reply also carries the next step's visual query.
     """
     branches = []
     for action in actions:
@@ -41,15 +42,14 @@ def action_schema(actions: list[ActionDef]) -> dict[str, Any]:
             "required": ["name", "parameters"],
             "additionalProperties": False,
         })
-    return {
-        "type": "object",
-        "properties": {
-            "reasoning": {"type": "string", "description": "brief reasoning before choosing"},
-            "action": branches[0] if len(branches) == 1 else {"anyOf": branches},
-        },
-        "required": ["reasoning", "action"],
-        "additionalProperties": False,
+    properties: dict[str, Any] = {
+        "reasoning": {"type": "string", "description": "brief reasoning before choosing"},
+        "action": branches[0] if len(branches) == 1 else {"anyOf": branches},
     }
+    if next_query:
+        properties["next_query"] = {"type": "string", "description": "the visual question for the next step"}
+    return {"type": "object", "properties": properties, "required": list(properties),
+            "additionalProperties": False}
 
 
 def validate_choice(data: Any, actions: list[ActionDef]) -> tuple[str, ActionCall]:

@@ -34,11 +34,12 @@ def quote_observation(obs: Observation) -> str:
 class Controller:
     def __init__(self, provider: ModelProvider, profile: RobotProfile, task: TaskSpec,
                  actions: list[ActionDef], prompts: Prompts, calls: CallLog,
-                 safe_action: str | None):
+                 safe_action: str | None, fused: bool = False):
         self.provider, self.profile, self.task = provider, profile, task
         self.actions, self.prompts, self.calls = actions, prompts, calls
         self.safe_action = safe_action
-        self.schema = action_schema(actions)
+        self.fused = fused
+        self.schema = action_schema(actions, next_query=fused)
 
     def system_prompt(self, ctx: StepContext) -> str:
         cams = "\n".join(f"- {c.name}: {c.description or 'camera'} ({c.output_size[0]}x{c.output_size[1]} px)"
@@ -52,13 +53,16 @@ class Controller:
             proprioception=ctx.proprioception or "(not available)", history=history,
         )
 
-    async def write_query(self, ctx: StepContext) -> tuple[str, list[Message]]:
+    async def write_query(self, ctx: StepContext, fused_query: str | None = None) -> tuple[str, list[Message]]:
+        """Ask for the visual query; in fused mode the previous action reply already wrote it."""
         messages = [
             Message("system", self.system_prompt(ctx)),
             Message("user", self.prompts.render(
                 "controller_query", step=ctx.step,
                 camera_names=", ".join(c.name for c in self.profile.cameras))),
         ]
+        if fused_query:
+            return fused_query, messages + [Message("assistant", fused_query)]
         reply = await self.calls.call(self.provider, "controller", "query", messages)
         query = reply.text.strip() or "Describe what you see, and whether the target is visible."
         return query, messages + [Message("assistant", query)]
@@ -67,9 +71,13 @@ class Controller:
                             observations: list[Observation]) -> tuple[Decision, ActionCall | None]:
         """Return the decision and the action to execute (None = stop only)."""
         names = ", ".join(a.name for a in self.actions)
-        messages = conversation + [Message("user", self.prompts.render(
+        ask = self.prompts.render(
             "controller_action", observations="\n\n".join(quote_observation(o) for o in observations),
-            action_names=names))]
+            action_names=names)
+        if self.fused:
+            ask += ('\nAlso add "next_query": the one visual question the Monitors should answer after this '
+                    "action (the same kind of question as above).")
+        messages = conversation + [Message("user", ask)]
         errors: list[str] = []
         for attempt in (1, 2):
             purpose = "action" if attempt == 1 else "action_retry"
@@ -80,8 +88,11 @@ class Controller:
                 if data is None:
                     raise ModelReplyError(f"reply: expected a JSON object, found {reply.text[:120]!r}")
                 reasoning, action = validate_choice(data, self.actions)
+                next_query = data.get("next_query") if self.fused else None
                 return Decision(reasoning=reasoning, action=action.name, parameters=action.parameters,
-                                attempts=attempt, errors=errors), action
+                                attempts=attempt, errors=errors,
+                                next_query=next_query if isinstance(next_query, str) and next_query.strip()
+                                else None), action
             except ModelReplyError as exc:
                 errors.append(str(exc))
                 messages = messages + [

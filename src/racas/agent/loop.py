@@ -39,7 +39,7 @@ class Episode:
         self.calls = CallLog(run.prices, deadline_s=None)
         prompts = Prompts(profile.prompt_overrides)
         self.controller = Controller(providers["controller"], profile, config.task, self.actions,
-                                     prompts, self.calls, profile.safe_action)
+                                     prompts, self.calls, profile.safe_action, fused=run.fused)
         self.monitors = Monitors(providers["monitor"], profile, prompts, self.calls,
                                  run.self_consistency, merger=providers["controller"],
                                  sequential=run.sequential)
@@ -114,7 +114,8 @@ class Episode:
             return "", obs, Decision(reasoning="random policy", action=action.name,
                                      parameters=action.parameters), action
         self.listener.on_phase(ctx.step, "controller: writing the visual query")
-        query, conversation = await self.controller.write_query(ctx)
+        previous = self.records[-1].decision.next_query if self.records else None
+        query, conversation = await self.controller.write_query(ctx, previous)
         self.listener.on_query(ctx.step, query)
         self.listener.on_phase(ctx.step, f"monitors: looking ({len(frames)} camera(s))")
         observations = await self.monitors.observe(query, frames)

@@ -45,6 +45,7 @@ class Decision(BaseModel):
     attempts: int = Field(default=1, description="1, or 2 after a corrective retry")
     errors: list[str] = Field(default_factory=list, description="validation errors fed back")
     fallback: bool = Field(default=False, description="true when the safe action replaced it")
+    next_query: str | None = Field(default=None, description="fused mode: the query for the next step")
 
 
 class ResultRecord(BaseModel):

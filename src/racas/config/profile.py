@@ -16,6 +16,16 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from racas.config.camera_steps import (
+    CropStep,
+    ResizeStep,
+    Step,
+    chain_error,
+    chain_output_size,
+    chain_problems,
+    source_region,
+    validate_steps,
+)
 from racas.config.loading import load, parse, read_data
 from racas.errors import ConfigError
 
@@ -164,40 +174,64 @@ class CropBox(Strict):
 
 
 class CameraDef(Strict):
-    """One camera: a Monitor is created for each."""
+    """One camera: a Monitor is created for each; its frames pass through ``chain`` before any model sees them."""
 
     name: str = Field(pattern=NAME_RE)
     description: str = Field(default="", description="where it points, for the prompts")
     resolution: tuple[int, int] = Field(description="native [width, height] in pixels")
     source: str | None = Field(default=None, description="adapter-specific id: MJCF camera, topic, URL")
-    crop: CropBox | None = None
-    resize: tuple[int, int] | None = Field(default=None, description="[width, height] after crop")
+    crop: CropBox | None = Field(default=None, description="shorthand for a first crop step")
+    resize: tuple[int, int] | None = Field(
+        default=None, description="shorthand for a Lanczos resize step to [width, height], after crop")
     upscale: Literal["lanczos", "swin2sr"] | None = Field(
-        default=None, description="interpolation used when resize enlarges the image"
-    )
-    jpeg_quality: int = Field(default=85, ge=10, le=100)
+        default=None, description="legacy: the resize shorthand is always Lanczos; swin2sr is a preprocess step")
+    preprocess: list[Step] = Field(
+        default_factory=list, description="ordered steps (crop, resize, upscale, color, sharpen, jpeg), after "
+        "the crop/resize shorthand; see docs/cameras.md")
+    jpeg_quality: int = Field(default=85, ge=10, le=100, description="quality of the frames saved in the run folder")
     settings: dict[str, Any] = Field(default_factory=dict, description="adapter-specific options")
 
+    @field_validator("preprocess", mode="wrap")
+    @classmethod
+    def _steps(cls, value: Any, handler: Any) -> Any:
+        return validate_steps(value, handler)
+
     @model_validator(mode="after")
-    def _crop_inside(self) -> CameraDef:
+    def _chain_fits(self) -> CameraDef:
         width, height = self.resolution
         if width <= 0 or height <= 0:
             raise ValueError(f"resolution must be positive, found {list(self.resolution)}")
-        if self.crop is not None:
-            c = self.crop
-            if c.x + c.width > width or c.y + c.height > height:
-                raise ValueError(
-                    f"crop {c.width}x{c.height}+{c.x}+{c.y} does not fit in {width}x{height}"
-                )
+        if self.resize is not None and min(self.resize) <= 0:
+            raise chain_error("CameraDef", [(("resize",), "expected a positive [width, height]", list(self.resize))])
+        found = chain_problems(self.chain, self.resolution)
+        if self.upscale == "swin2sr":
+            found.append((("upscale",), "swin2sr needs its weights, so it is a preprocess step: [{op: upscale, "
+                                        "factor: 4, method: swin2sr, model: FOLDER}]; expected lanczos or nothing",
+                          self.upscale))
+        if found:
+            raise chain_error("CameraDef", found)
         return self
 
     @property
+    def chain(self) -> list[tuple[tuple[str | int, ...], Step]]:
+        """Every step in order with its field path: the crop/resize shorthand first, then ``preprocess``."""
+        steps: list[tuple[tuple[str | int, ...], Step]] = []
+        if self.crop is not None:
+            steps.append((("crop",), CropStep(**self.crop.model_dump())))
+        if self.resize is not None:  # checked by _chain_fits, so constructed without re-validation
+            steps.append((("resize",), ResizeStep.model_construct(width=self.resize[0], height=self.resize[1])))
+        return steps + [(("preprocess", i), step) for i, step in enumerate(self.preprocess)]
+
+    @property
     def output_size(self) -> tuple[int, int]:
-        if self.resize:
-            return self.resize
-        if self.crop:
-            return (self.crop.width, self.crop.height)
-        return self.resolution
+        """[width, height] of the frames the Monitors see, after the whole chain."""
+        return chain_output_size(self.chain, self.resolution)
+
+    @property
+    def source_crop(self) -> CropBox | None:
+        """The part of the native image the processed frame shows (for ground truth over a crop), or None."""
+        region = source_region(self.chain, self.resolution)
+        return None if region is None else CropBox(x=region[0], y=region[1], width=region[2], height=region[3])
 
 
 class AdapterSettings(BaseModel):

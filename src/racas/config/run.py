@@ -91,6 +91,8 @@ class RunFile(Strict):
     real: bool = Field(default=False, description="explicit opt-in to drive real hardware")
     sequential: bool = Field(
         default=False, description="the paper code's strictly sequential ordering (latency studies only)")
+    fused: bool = Field(
+        default=False, description="the action reply also writes the next visual query (one call fewer per step)")
     approve: bool = Field(default=False, description="ask the operator before every action")
     dry_run: bool = Field(default=False, description="print what each action would send; send nothing")
 
