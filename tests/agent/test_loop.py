@@ -250,3 +250,18 @@ async def test_fused_mode_skips_the_query_call_after_the_first_step(tmp_path):
     assert purposes == [["query", "action"], ["action"], ["action"]]
     assert steps[1]["query"] == "Is the ball now on the left?"
     assert "next_query" in controller.calls[1][-1].text
+
+
+async def test_self_consistency_asks_n_times_and_merges(tmp_path):
+    answers = iter(["ball left", "ball left", "nothing"] * 4)
+    monitor = scripted(lambda m, s: next(answers))
+    controller = scripted(lambda m, s: LEFT if s else ("Ball on the left." if "consolidated" in m[-1].text else "q"))
+    cfg = config(tmp_path, cameras=2, task={"max_steps": 1}, run={"self_consistency": 3})
+    outcome = await run(cfg, controller=controller, monitor=monitor)
+    step = read_steps(outcome, cfg)[0]
+    observe = [c for c in step["calls"] if c["purpose"] == "observe"]
+    merges = [c for c in step["calls"] if c["purpose"] == "merge"]
+    assert len(observe) == 6 and len(merges) == 2
+    assert {o["answer"] for o in step["observations"]} == {"Ball on the left."}
+    merge_prompt = next(c for c in controller.calls if "consolidated" in c[-1].text)[-1].text
+    assert "Answer 1:\nball left" in merge_prompt and "Answer 3:\nnothing" in merge_prompt

@@ -6,6 +6,7 @@ from typing import Any
 
 from rich.console import Console, Group
 from rich.live import Live
+from rich.markup import escape
 from rich.panel import Panel
 from rich.spinner import Spinner
 from rich.table import Table
@@ -40,14 +41,14 @@ class LiveDisplay(EpisodeListener):
         rows = Table.grid(padding=(0, 1))
         rows.add_column(style="bold cyan", no_wrap=True)
         rows.add_column()
-        rows.add_row("query", _clip(self.query) or "…")
-        for obs in self.answers:
-            rows.add_row(obs.camera, _clip(obs.answer, 300))
+        rows.add_row("query", Text(_clip(self.query) or "…"))
+        for obs in self.answers:  # model text is data: never parsed as rich markup
+            rows.add_row(obs.camera, Text(_clip(obs.answer, 300)))
         if self.decision is not None:
             d = self.decision
             params = f" {d.parameters}" if d.parameters else ""
             rows.add_row("action", Text(f"{d.action}{params}", style="bold green"))
-            rows.add_row("why", _clip(d.reasoning, 300))
+            rows.add_row("why", Text(_clip(d.reasoning, 300)))
         spinner = Spinner("dots", text=Text(self.phase, style="yellow"))
         return Panel(Group(spinner, rows), title=f"step {self.step}/{self.max_steps}")
 
@@ -74,10 +75,11 @@ class LiveDisplay(EpisodeListener):
 
     def on_step(self, record: Any) -> None:
         result = record.result
-        ok = "[green]ok[/]" if result and result.success else f"[red]{result.error if result else '-'}[/]"
+        ok = "[green]ok[/]" if result and result.success else f"[red]{escape(str(result.error if result else '-'))}[/]"
         flag = " [yellow](fallback)[/]" if record.decision.fallback else ""
-        self.console.print(f"[bold]step {record.step:>3}[/] {result.sent if result else record.decision.action}"
-                           f" -> {ok}{flag}  [dim]{record.latency_s:.2f} s, memory {record.memory_tokens} tok[/]")
+        sent = escape(result.sent if result else record.decision.action)
+        self.console.print(f"[bold]step {record.step:>3}[/] {sent} -> {ok}{flag}  "
+                           f"[dim]{record.latency_s:.2f} s, memory {record.memory_tokens} tok[/]")
 
     def on_end(self, summary: Any) -> None:
         self.phase = "done"

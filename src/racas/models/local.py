@@ -248,21 +248,48 @@ def unload_all() -> None:
 
 # -- structured output -------------------------------------------------------------------------
 
-def string_cap(max_tokens: int) -> int:
-    """Free-text cap for structured replies: leaves room for the JSON around the strings."""
-    return max(16, min(2000, (max_tokens - 48) * 2))
+def skeleton(schema: dict[str, Any], strings: list[int]) -> Any:
+    """The longest JSON instance of ``schema`` with empty free-text strings (each one counted
+    in ``strings``): what a structured reply costs in tokens before any free text."""
+    branches = schema.get("anyOf") or schema.get("oneOf")
+    if branches:
+        options = [(skeleton(b, counted := []), counted) for b in branches]
+        value, counted = max(options, key=lambda o: len(json.dumps(o[0])))
+        strings.extend(counted)
+        return value
+    if "enum" in schema or "const" in schema:
+        values = schema.get("enum") or [schema["const"]]
+        return max(values, key=lambda v: len(json.dumps(v)))
+    kind = schema.get("type")
+    if kind == "object":
+        return {k: skeleton(v, strings) for k, v in schema.get("properties", {}).items()}
+    if kind in ("number", "integer"):
+        return -99999.99 if kind == "number" else -99999
+    if kind == "string":
+        strings.append(1)
+        return ""
+    return False if kind == "boolean" else [] if kind == "array" else None
 
 
-def schema_grammar(schema: dict[str, Any], max_string_chars: int) -> Any:
-    """A LlamaGrammar for ``schema`` with capped strings and digit-limited numbers."""
+def string_cap(schema: dict[str, Any], max_tokens: int, count: Any) -> int:
+    """Characters each free-text string may use so that a reply always fits ``max_tokens``
+    (the worst case of one token per character)."""
+    strings: list[int] = []
+    fixed = count(json.dumps(skeleton(schema, strings))) + 8
+    return max(8, (max_tokens - fixed) // max(1, len(strings)))
+
+
+@lru_cache(maxsize=32)
+def grammar_text(schema_json: str, max_string_chars: int) -> str:
+    """GBNF for a JSON Schema (given as JSON text, for the cache), strings capped, numbers
+    digit-limited."""
     from llama_cpp import llama_grammar
 
     converter = _converter_class(llama_grammar)(
         prop_order={}, allow_fetch=False, dotall=False, raw_pattern=False)
     converter.max_string_chars = max_string_chars
-    resolved = converter.resolve_refs(json.loads(json.dumps(schema)), "schema")
-    converter.visit(resolved, "")
-    return llama_grammar.LlamaGrammar.from_string(converter.format_grammar(), verbose=False)
+    converter.visit(converter.resolve_refs(json.loads(schema_json), "schema"), "")
+    return converter.format_grammar()
 
 
 @lru_cache(maxsize=1)
@@ -290,10 +317,8 @@ def number_rule(schema: dict[str, Any]) -> str:
     """GBNF for a number with no more integer digits than its bounds need (2 decimals at most),
     and no minus sign when the minimum is not negative."""
     low, high = schema.get("minimum"), schema.get("maximum")
-    if low is not None and high is not None:
-        digits = max(1, len(str(int(max(abs(low), abs(high))))))
-    else:
-        digits = 9
+    bounded = low is not None and high is not None
+    digits = max(1, len(str(int(max(abs(low), abs(high)))))) if bounded else 9
     sign = '"-"? ' if low is None or low < 0 else ""
     integral = "[0-9]" if digits == 1 else f'([1-9] [0-9]{{0,{digits - 1}}} | "0")'
     decimals = "" if schema.get("type") == "integer" else ' ("." [0-9] [0-9]?)?'
@@ -420,7 +445,7 @@ class LocalProvider(ModelProvider):
         loaded = self.load()
         with loaded.lock:  # llama.cpp is not re-entrant: one call per instance at a time
             notes = self._fit(loaded.llama, chat)
-            arguments = self._arguments(chat, schema)
+            arguments = self._arguments(loaded.llama, chat, schema)
             try:
                 response = loaded.llama.create_chat_completion(**arguments)
             except (ValueError, RuntimeError) as exc:
@@ -443,7 +468,8 @@ class LocalProvider(ModelProvider):
             log.warning("%s: %s", self.spec.label, note)
         return notes
 
-    def _arguments(self, chat: list[dict[str, Any]], schema: dict[str, Any] | None) -> dict[str, Any]:
+    def _arguments(self, llama: Any, chat: list[dict[str, Any]],
+                   schema: dict[str, Any] | None) -> dict[str, Any]:
         opts = self.options
         temperature = DEFAULT_TEMPERATURE if self.spec.temperature is None else self.spec.temperature
         arguments: dict[str, Any] = {
@@ -454,8 +480,14 @@ class LocalProvider(ModelProvider):
         if opts.seed is not None:
             arguments["seed"] = opts.seed
         if schema is not None:
-            cap = opts.max_string_chars or string_cap(self.spec.max_tokens)
-            arguments["grammar"] = schema_grammar(schema, cap)
+            from llama_cpp import LlamaGrammar
+
+            def count(text: str) -> int:
+                return len(llama.tokenize(text.encode("utf-8"), add_bos=False, special=False))
+
+            cap = opts.max_string_chars or string_cap(schema, self.spec.max_tokens, count)
+            text = grammar_text(json.dumps(schema, sort_keys=True), cap)
+            arguments["grammar"] = LlamaGrammar.from_string(text, verbose=False)
         return arguments
 
     def _reply(self, response: dict[str, Any], schema: dict[str, Any] | None, notes: list[str],

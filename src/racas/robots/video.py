@@ -7,7 +7,7 @@ import re
 import tempfile
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Literal
 from urllib.parse import urlparse
@@ -48,6 +48,7 @@ class OpenSpec:
     options: dict[str, str]
     realtime: bool  # False for files: pace them at their frame rate
     description: str
+    sdp: str | None = None  # written to a temporary file that becomes ``target`` when the source starts
 
 
 def sdp_text(host: str, port: int, payload_type: int, encoding: str) -> str:
@@ -57,7 +58,7 @@ def sdp_text(host: str, port: int, payload_type: int, encoding: str) -> str:
         f"m=video {port} RTP/AVP {payload_type}", f"a=rtpmap:{payload_type} {encoding}/90000", ""])
 
 
-def resolve_source(source: str, settings: VideoSettings, workdir: Path) -> OpenSpec:
+def resolve_source(source: str, settings: VideoSettings) -> OpenSpec:
     """Turn a camera ``source`` into what OpenCV opens.
 
     ``udp://HOST:PORT`` / ``rtp://HOST:PORT``: RTP (H.264 by default) received on PORT, opened
@@ -76,10 +77,9 @@ def resolve_source(source: str, settings: VideoSettings, workdir: Path) -> OpenS
     if url.scheme in RTP_SCHEMES:
         if not url.port:
             raise ConfigError(source, [f"source: {source!r} has no port; expected e.g. udp://0.0.0.0:5600"])
-        path = workdir / f"rtp-{url.port}.sdp"
-        path.write_text(sdp_text(url.hostname or "0.0.0.0", url.port, settings.payload_type, settings.encoding))
-        return OpenSpec(str(path), "ffmpeg", {"protocol_whitelist": "file,udp,rtp", **opts}, True,
-                        f"RTP/{settings.encoding} on UDP port {url.port}")
+        sdp = sdp_text(url.hostname or "0.0.0.0", url.port, settings.payload_type, settings.encoding)
+        return OpenSpec(f"rtp-{url.port}.sdp", "ffmpeg", {"protocol_whitelist": "file,udp,rtp", **opts}, True,
+                        f"RTP/{settings.encoding} on UDP port {url.port}", sdp)
     if source.endswith(".sdp"):
         return OpenSpec(source, "ffmpeg", {"protocol_whitelist": "file,udp,rtp", **opts}, True, source)
     is_file = not url.scheme or len(url.scheme) == 1  # a Windows drive letter is not a scheme
@@ -129,8 +129,9 @@ class VideoSource:
     def __init__(self, camera: str, source: str, settings: VideoSettings | None = None):
         self.camera, self.source = camera, source
         self.settings = settings or VideoSettings()
-        self._dir = tempfile.TemporaryDirectory(prefix="racas-video-")
-        self.spec = resolve_source(source, self.settings, Path(self._dir.name))
+        self.spec = resolve_source(source, self.settings)
+        self._dir: tempfile.TemporaryDirectory | None = None
+        self._open_spec = self.spec
         self._cond = threading.Condition()
         self._frame: Any = None
         self._stamp = 0.0
@@ -141,6 +142,11 @@ class VideoSource:
 
     def start(self) -> None:
         _cv2()  # fail now, not in the thread, when OpenCV is missing
+        if self.spec.sdp is not None and self._dir is None:
+            self._dir = tempfile.TemporaryDirectory(prefix="racas-video-")
+            path = Path(self._dir.name) / str(self.spec.target)
+            path.write_text(self.spec.sdp)
+            self._open_spec = replace(self.spec, target=str(path))
         if self._thread is None:
             self._stop.clear()
             self._thread = threading.Thread(target=self._run, name=f"racas-video-{self.camera}", daemon=True)
@@ -151,12 +157,14 @@ class VideoSource:
         thread, self._thread = self._thread, None
         if thread is not None:
             thread.join(timeout=self.settings.open_timeout_s + self.settings.read_timeout_s + 1.0)
-        self._dir.cleanup()
+        if self._dir is not None and (thread is None or not thread.is_alive()):
+            self._dir.cleanup()
+            self._dir = None
 
     def _run(self) -> None:
         while not self._stop.is_set():
             try:
-                cap = open_capture(self.spec, self.settings)
+                cap = open_capture(self._open_spec, self.settings)
             except AdapterError as exc:
                 self._set_error(str(exc))
                 self._stop.wait(self.settings.reconnect_delay_s)

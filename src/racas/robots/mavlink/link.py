@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import threading
 import time
@@ -84,10 +85,8 @@ class VehicleLink:
             self._reader = None
         conn, self._conn = self._conn, None
         if conn is not None:
-            try:
+            with contextlib.suppress(Exception):  # closing a broken link must not raise
                 conn.close()
-            except Exception:  # noqa: BLE001 - closing a broken link must not raise
-                pass
 
     @property
     def is_open(self) -> bool:
@@ -202,10 +201,8 @@ class VehicleLink:
 
     def send_disarm(self) -> None:
         """Fire-and-forget disarm for the e-stop paths (never blocks on the vehicle)."""
-        try:
+        with contextlib.suppress(AdapterError):
             self.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0.0)
-        except AdapterError:
-            pass
 
     def set_mode(self, mode_id: int, timeout_s: float) -> bool:
         cmd = mavlink.MAV_CMD_DO_SET_MODE
