@@ -1,11 +1,9 @@
-"""A rosbridge v2 protocol peer on loopback for the ROS 2 adapter's tests (no ROS needed).
+"""A rosbridge v2 protocol peer on loopback for the ROS 2 adapter's tests (no ROS needed)."""
 
-It speaks the JSON ops roslibpy sends (advertise, unadvertise, publish, subscribe,
-unsubscribe, call_service, send_action_goal, cancel_action_goal), records every message a
-client publishes with its arrival time, and publishes to the client's subscriptions, either
-once or as a periodic stream. Fault switches: drop every connection, refuse new ones, send
-raw garbage.
-"""
+# It speaks the JSON ops roslibpy sends (advertise, unadvertise, publish, subscribe, unsubscribe,
+# call_service, send_action_goal, cancel_action_goal), records every message a client publishes
+# with its arrival time, and publishes to the client's subscriptions, once or as a periodic
+# stream. Fault switches: drop every connection, refuse new ones, send raw garbage.
 
 from __future__ import annotations
 

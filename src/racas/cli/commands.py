@@ -142,9 +142,10 @@ def demo(out, no_display):
 @click.argument("path", type=click.Path(exists=False))
 @click.option("--kind", type=click.Choice(["profile", "actions", "task", "run"]),
               help="what PATH is (guessed when omitted)")
-def validate(path, kind):
+@click.option("--real", is_flag=True, help="validate a run file as if --real were given")
+def validate(path, kind, real):
     """Check a profile folder, actions.json, task or run file; exit 2 on any problem."""
-    what = validate_path(Path(path), kind)
+    what = validate_path(Path(path), kind, real=real)
     console.print(f"[green]ok[/]: {path} is a valid {what}")
 
 

@@ -47,6 +47,7 @@ def builtin_profile_dir(name: str) -> Path:
 
 
 from racas.cli import commands  # noqa: E402,F401  (registers the subcommands)
+from racas.cli import bench  # noqa: E402,F401
 
 
 def main() -> None:

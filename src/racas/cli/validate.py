@@ -33,7 +33,7 @@ def check_adapter(profile: RobotProfile) -> None:
     create_adapter(profile)
 
 
-def validate_path(path: Path, kind: str | None = None) -> str:
+def validate_path(path: Path, kind: str | None = None, real: bool = False) -> str:
     """Raise ConfigError on any problem; return the kind that was validated."""
     if not path.exists():
         raise ConfigError(str(path), ["not found; expected a profile folder or a file"])
@@ -47,7 +47,7 @@ def validate_path(path: Path, kind: str | None = None) -> str:
     else:
         from racas.models import providers
 
-        cfg = load_run(path)
+        cfg = load_run(path, {"real": True} if real else None)
         check_adapter(cfg.profile)
         for role in ROLES:  # registered and importable; keys are checked when a run starts
             providers.get(cfg.run.models.for_role(role).provider, f"{path}: models.{role}")

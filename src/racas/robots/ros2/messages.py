@@ -15,6 +15,7 @@ from PIL import Image
 from racas.robots.ros2.settings import EXPR_RE, Value, short_type
 
 AXES = ("x", "y", "z")
+ZERO = (0.0, 0.0, 0.0)
 
 
 class DecodeError(ValueError):
@@ -224,8 +225,6 @@ def odometry_text(msg: dict[str, Any]) -> str:
 
 
 def format_value(value: Any, scale: float, fmt: str, unit: str) -> str:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        text = str(value)
-    else:
-        text = format(value * scale, fmt)
+    numeric = isinstance(value, int | float) and not isinstance(value, bool)
+    text = format(value * scale, fmt) if numeric else str(value)
     return f"{text} {unit}".strip()

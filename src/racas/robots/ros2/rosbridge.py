@@ -57,8 +57,10 @@ class RosbridgeTransport(Transport):
         self._up.set()
 
     def _keepalive(self, factory: Any) -> None:
-        """Websocket pings: a link silent for ``link_timeout_s`` is closed, which is a link loss."""
-        half = max(0.2, self.link_timeout_s / 2)
+        """Websocket pings: a link silent for ``link_timeout_s`` is closed, which is a link loss.
+
+        At least 1 s each: autobahn's batched timers misfire on shorter ping timeouts."""
+        half = max(1.0, self.link_timeout_s / 2)
         try:
             factory.setProtocolOptions(autoPingInterval=half, autoPingTimeout=half)
         except (AttributeError, TypeError) as exc:  # a transport without autobahn options
@@ -102,6 +104,9 @@ class RosbridgeTransport(Transport):
                 except Exception as exc:  # noqa: BLE001 - closing must not raise
                     log.warning("closing %s: %s", self.name, exc)
             self._stop_reconnecting()
+            observer = getattr(getattr(ros.factory, "_manager", None), "_log_observer", None)
+            if observer is not None:  # roslibpy starts one twisted log observer per connection
+                observer.stop()
             self._up.clear()
             self._ros = None
             self._publishers.clear()
@@ -167,6 +172,9 @@ class RosbridgeTransport(Transport):
     def send_goal(self, name: str, action_type: str, goal: dict[str, Any], done: GoalDone) -> Any:
         roslibpy = _roslibpy()
         ros = self._require(f"the goal for action {name}")
+        if not hasattr(roslibpy, "ActionClient"):  # ROS 2 action goals arrived in roslibpy 2.0
+            raise AdapterError(f"action {name}: ROS 2 action goals need roslibpy >= 2.0 "
+                               f"(found {getattr(roslibpy, '__version__', '?')}); pip install -U roslibpy")
         client = roslibpy.ActionClient(ros, name, action_type)
 
         def finish(ok: bool, result: Any) -> None:

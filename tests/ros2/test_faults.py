@@ -1,0 +1,134 @@
+"""Link faults over rosbridge: no server, the link dropping mid-action and mid-run."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import socket
+import time
+
+import pytest
+
+from racas.config.profile import load_profile
+from racas.config.run import load_run
+from racas.errors import AdapterError
+from racas.robots import create_adapter
+from racas.robots.base import ActionCall
+from tests.agent.helpers import read_steps, scripted
+from tests.ros2.conftest import copy_dingo, write_ros_profile
+from tests.ros2.peer import jpeg_image, odometry
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_connection_timeout_is_a_clear_error(tmp_path):
+    port = free_port()
+    robot = create_adapter(load_profile(write_ros_profile(tmp_path / "none", port, connect_timeout_s=1)))
+    start = time.monotonic()
+    with pytest.raises(AdapterError) as info:
+        robot.connect()
+    assert 0.9 < time.monotonic() - start < 2.5
+    assert str(info.value) == (
+        f"could not reach rosbridge at ws://127.0.0.1:{port} within 1 s; is rosbridge_server running on the robot "
+        f"(ros2 launch rosbridge_server rosbridge_websocket_launch.xml) and is 127.0.0.1:{port} reachable from "
+        "this machine?")
+    robot.stop()
+    robot.close()
+
+
+def test_link_drop_mid_action_stops_publishing_and_raises(robot, streaming_peer):
+    peer = streaming_peer
+
+    def drop_after_five(item) -> None:
+        if len(peer.twists()) == 5:
+            peer.drop_soon()
+
+    peer.on_publish = drop_after_five
+    start = time.monotonic()
+    with pytest.raises(AdapterError) as info:
+        robot.execute(ActionCall("move_forward", {"distance_m": 1.0}))  # 2 s asked
+    assert time.monotonic() - start < 1.0  # it did not keep going for the full 2 s
+    text = str(info.value)
+    assert text.startswith("move_forward: the link to rosbridge at ws://127.0.0.1:")
+    assert "was lost mid-action (the websocket to ws://127.0.0.1:" in text
+    assert text.endswith("publishing stopped; zero velocity could not be sent, so the robot's own command "
+                         "timeout must stop it")
+    count = len(peer.twists())
+    assert 5 <= count <= 7
+    peer.accepting = True  # the peer would take a reconnect: racas must not make one
+    time.sleep(2.5)
+    assert len(peer.twists()) == count and peer.connections == 1
+    with pytest.raises(AdapterError, match="the link to rosbridge at .* is lost"):
+        robot.capture()
+    with pytest.raises(AdapterError, match="the robot was not commanded"):
+        robot.execute(ActionCall("spin"))
+    robot.stop()  # never raises, even with the link down
+    assert len(peer.twists()) == count
+
+
+def test_service_and_goal_actions(robot, streaming_peer):
+    peer = streaming_peer
+    peer.services["/dock"] = lambda args: ({"success": False, "message": "no charger in sight"}, True)
+    result = robot.execute(ActionCall("dock"))
+    assert not result.success and result.error == "service /dock answered success = false"
+    assert result.note == 'service /dock replied {"success": false, "message": "no charger in sight"}'
+    peer.services.clear()
+    result = robot.execute(ActionCall("dock"))
+    assert not result.success and result.error.startswith("service /dock refused: ")
+    result = robot.execute(ActionCall("go_to", {"x": 4.0}))
+    assert result.success and result.sent == ActionCall("go_to", {"x": 4.0, "y": 2.0})
+    goal = next(o for o in peer.ops if o.get("op") == "send_action_goal")
+    assert goal["action"] == "/navigate" and goal["args"] == {"pose": {"x": 4.0, "y": 2.0}}
+
+
+def test_stop_cancels_a_running_goal(robot, streaming_peer):
+    import threading
+
+    streaming_peer.goal_delay_s = 1.0
+    box = {}
+    worker = threading.Thread(target=lambda: box.setdefault("r", robot.execute(ActionCall("go_to"))))
+    worker.start()
+    time.sleep(0.3)
+    robot.stop()
+    worker.join(3)
+    assert not box["r"].success and box["r"].error == "goal /navigate refused: stopped; the goal was cancelled"
+    assert any(o.get("op") == "cancel_action_goal" for o in streaming_peer.ops)
+
+
+def stream_dingo(peer) -> None:
+    frame = jpeg_image(1280, 800, (120, 120, 120))
+    peer.stream("/camera/color/image_raw/compressed", lambda i: frame, 15)
+    peer.stream("/odometry/filtered", lambda i: odometry(0.5 * i / 10, 0.0, (0.0, 1.0)), 10)
+
+
+FORWARD = json.dumps({"reasoning": "go", "action": {"name": "move_forward", "parameters": {}}})
+
+
+def test_link_drop_mid_run_ends_the_episode_as_a_fault_with_the_record_intact(tmp_path, peer):
+    from racas.agent.session import run_episode
+
+    stream_dingo(peer)
+    folder = copy_dingo(tmp_path, peer.port, safety={"max_action_duration_s": 0.5})  # 10 Twists per action
+    cfg = load_run(folder / "run.yaml", {"real": True, "output": str(tmp_path / "runs")})
+
+    def drop_in_step_two(item) -> None:
+        if item.topic == "/cmd_vel" and len([r for r in peer.twists() if r.msg["twist"]["linear"]["x"]]) == 15:
+            peer.drop_soon()
+
+    peer.on_publish = drop_in_step_two
+    providers = {"controller": scripted(lambda m, schema: FORWARD if schema else "Is the extinguisher visible?"),
+                 "monitor": scripted(default="A grey wall; no extinguisher."),
+                 "curator": scripted(default="## Task state\nsearching")}
+    outcome = asyncio.run(run_episode(cfg, providers=providers))
+    summary = outcome.summary
+    assert summary.stop_reason == "fault"
+    assert summary.detail.startswith("AdapterError: move_forward: the link to rosbridge at ws://127.0.0.1:")
+    assert "was lost mid-action" in summary.detail
+    steps = read_steps(outcome, cfg)
+    assert [s["step"] for s in steps] == [1]
+    assert steps[0]["result"]["success"] is True
+    assert "published 10 x geometry_msgs/msg/TwistStamped" in json.dumps(steps[0]["result"])
