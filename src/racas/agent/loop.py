@@ -79,7 +79,9 @@ class Episode:
         started, t0 = time.time(), time.perf_counter()
         self.listener.on_phase(step, "capturing")
         raw = await asyncio.to_thread(self.adapter.capture)
-        frames = {c.name: preprocess(raw[c.name], c) for c in self.cfg.profile.cameras}
+        cams = self.cfg.profile.cameras  # preprocessing may run a super-resolution model: off the event loop
+        frames = dict(zip([c.name for c in cams], await asyncio.gather(
+            *(asyncio.to_thread(preprocess, raw[c.name], c) for c in cams)), strict=True))
         proprio = await asyncio.to_thread(self.adapter.proprioception)
         ctx = StepContext(step, self.memory.text, proprio, self.history[-self.cfg.run.history_length:]
                           if self.cfg.run.history_length else [])

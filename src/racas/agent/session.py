@@ -15,6 +15,7 @@ from racas.models import create_provider
 from racas.models.base import ModelProvider
 from racas.robots import create_adapter
 from racas.robots.base import RobotAdapter
+from racas.robots.cameras import prepare as prepare_cameras
 
 
 def build_providers(cfg: RunConfig) -> dict[str, ModelProvider]:
@@ -35,6 +36,7 @@ async def run_episode(cfg: RunConfig, listener: EpisodeListener | None = None,
                       providers: dict[str, ModelProvider] | None = None,
                       adapter: RobotAdapter | None = None, gate_io: dict | None = None) -> Outcome:
     """Run one episode end to end and return its outcome (``outcome.summary`` is written)."""
+    prepare_cameras(cfg.profile.cameras, str(cfg.profile.root / "profile.yaml"))  # weights fail before motion
     providers = providers or build_providers(cfg)
     adapter = adapter or create_adapter(cfg.profile)
     name = f"{cfg.profile.name}-{cfg.task.name}-s{cfg.run.seed}"

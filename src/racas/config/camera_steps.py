@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import math
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -169,7 +170,7 @@ def _untag(err: dict[str, Any], raw: Any) -> InitErrorDetails:
         op, loc = loc[1], (loc[0],) + loc[2:]
         if kind == "extra_forbidden":
             fields = list(STEP_TYPES[op].model_fields)
-            kind, msg = "camera_step", _unknown(f"unknown field of a {op} step", loc[-1], fields)
+            kind, msg = "camera_step", _unknown(f"unknown field for op {op}", loc[-1], fields)
     elif kind == "union_tag_invalid":
         op = raw[loc[0]].get("op") if isinstance(raw, list) and isinstance(raw[loc[0]], dict) else None
         kind, loc, value, msg = "camera_step", loc + ("op",), op, _unknown("unknown step", op, list(STEP_TYPES))
@@ -218,7 +219,12 @@ def source_region(chain: list[tuple[Loc, _Step]], resolution: Size) -> tuple[int
             region = (region[0] + step.x * sx, region[1] + step.y * sy, step.width * sx, step.height * sy)
             cropped = True
         size = step.output_size(size)
-    return tuple(round(v) for v in region) if cropped else None
+    if not cropped:
+        return None
+    # the smallest whole-pixel box that covers the region, inside the native image
+    x0, y0 = (min(math.floor(region[i] + 1e-9), resolution[i] - 1) for i in (0, 1))
+    x1, y1 = (min(math.ceil(region[i] + region[i + 2] - 1e-9), resolution[i]) for i in (0, 1))
+    return (x0, y0, max(1, x1 - x0), max(1, y1 - y0))
 
 
 def validate_steps(value: Any, handler: Any) -> Any:

@@ -322,7 +322,7 @@ def load_profile(folder: Path | str) -> RobotProfile:
     if not folder.is_dir():
         raise ConfigError(str(folder), ["profile folder not found; expected a folder with profile.yaml"])
     spec_path = folder / "profile.yaml"
-    spec = load(ProfileFile, spec_path)
+    spec = load(ProfileFile, spec_path, context={"profile_root": str(folder.resolve())})
 
     desc_path = folder / spec.description_file
     if not desc_path.is_file():

@@ -52,12 +52,13 @@ def prepare(cameras: list[CameraDef], where: str = "profile.yaml") -> None:
 
     Errors name the step as ``cameras[0].preprocess[1].model``.
     """
-    for index, camera in enumerate(cameras):
-        for loc, step in camera.chain:
-            if isinstance(step, UpscaleStep) and step.method == "swin2sr":
-                from racas.robots import superres
+    steps = [(format_loc(("cameras", index) + loc), step) for index, camera in enumerate(cameras)
+             for loc, step in camera.chain if isinstance(step, UpscaleStep) and step.method == "swin2sr"]
+    if steps:
+        from racas.robots import superres  # torch and transformers are imported only when a camera needs them
 
-                superres.load(step, where, format_loc(("cameras", index) + loc))
+        for field, step in steps:
+            superres.load(step, where, field)
 
 
 def _crop(image: Image.Image, step: CropStep, where: str, field: str) -> Image.Image:

@@ -111,7 +111,7 @@ def resolve_weights(name: str, where: str, field: str) -> Path:
         tried.append("the local Hugging Face cache")
     raise ConfigError(where, [
         f"{field}: no Swin2SR weights (a folder with config.json) found; looked in {', '.join(tried)}. "
-        "racas never downloads weights while it runs: fetch them once, e.g. `huggingface-cli download "
+        "racas never downloads weights while it runs: fetch them once, e.g. `hf download "
         "caidas/swin2SR-classical-sr-x2-64 --local-dir models/swin2sr-x2`, and set model: to that folder; "
         f"or use method: lanczos; expected a weights folder, found {name!r}"])
 
@@ -139,12 +139,18 @@ def _load(transformers: Any, folder: Path, device: str, where: str, field: str) 
     if device != "cpu" and not _device_available(torch, device):
         raise ConfigError(where, [f"{field}.device: {device!r} is not available to torch on this machine; "
                                   f"expected cpu or an available accelerator, found {device!r}"])
+    bars = transformers.utils.logging
+    was_on = bars.is_progress_bar_enabled()
+    bars.disable_progress_bar()  # a loading bar on stderr would tear the live display
     try:
         model = transformers.Swin2SRForImageSuperResolution.from_pretrained(str(folder), local_files_only=True)
         processor = _processor(transformers, folder, model.config)
     except Exception as exc:
         raise ConfigError(where, [f"{field}.model: could not load Swin2SR weights from {folder}: "
                                   f"{type(exc).__name__}: {exc}"]) from None
+    finally:
+        if was_on:
+            bars.enable_progress_bar()
     model.eval().to(device)
     return Swin2SR(folder=folder, device=device, factor=int(model.config.upscale), model=model, processor=processor)
 
