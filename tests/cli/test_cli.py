@@ -100,8 +100,9 @@ def test_ctrl_c_stops_the_robot_and_closes_the_record(tmp_path):
     (run_dir,) = list((tmp_path / "o").iterdir())
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["stop_reason"] == "interrupted"
-    lines = (run_dir / "steps.jsonl").read_text().splitlines()
-    assert len(lines) == summary["steps"] >= 1
+    steps = [json.loads(line) for line in (run_dir / "steps.jsonl").read_text().splitlines()]
+    assert summary["steps"] >= 1 and all(s["fault"] is None for s in steps[: summary["steps"]])
+    assert [s["fault"] for s in steps[summary["steps"]:]] in ([], ["interrupted by the operator"])
     assert "Traceback" not in out
 
 

@@ -47,6 +47,7 @@ class Episode:
                              config.memory_file)
         self.rng = random.Random(run.seed)
         self.records: list[StepRecord] = []
+        self._pending: StepRecord | None = None
         self.history: list[str] = []
 
     async def run(self) -> Outcome:
@@ -65,10 +66,12 @@ class Episode:
         except (KeyboardInterrupt, asyncio.CancelledError):
             self.adapter.stop()
             outcome.end("interrupted", "stopped by the operator (Ctrl-C / signal)")
+            self._write_interrupted_step("interrupted by the operator")
             raise
         except (RacasError, TimeoutError, OSError) as exc:
             self.adapter.stop()
             outcome.end("fault", f"{type(exc).__name__}: {exc}")
+            self._write_interrupted_step(outcome.detail)
         finally:
             self.adapter.stop()
             await self._close(outcome)
@@ -83,48 +86,67 @@ class Episode:
         frames = dict(zip([c.name for c in cams], await asyncio.gather(
             *(asyncio.to_thread(preprocess, raw[c.name], c) for c in cams)), strict=True))
         proprio = await asyncio.to_thread(self.adapter.proprioception)
+        record = StepRecord(step=step, started_at=started, proprioception=proprio, query="",
+                            observations=[], decision=Decision(action="(undecided)"), memory="")
+        self._pending = record  # written with its fault if the step cannot finish
         ctx = StepContext(step, self.memory.text, proprio, self.history[-self.cfg.run.history_length:]
                           if self.cfg.run.history_length else [])
         try:
-            query, observations, decision, action = await asyncio.wait_for(
-                self._decide(ctx, frames), self.cfg.run.step_timeout_s)
+            decision, action = await asyncio.wait_for(self._decide(ctx, frames, record),
+                                                      self.cfg.run.step_timeout_s)
         except TimeoutError:
             self.adapter.stop()  # deadman: nothing moves while the models are late
             raise SafetyStop(f"step {step}: models did not decide within "
                              f"{self.cfg.run.step_timeout_s:g} s; robot stopped") from None
-        for obs in observations:
-            cam = self.cfg.profile.cameras
-            quality = next(c.jpeg_quality for c in cam if c.name == obs.camera)
-            obs.frame = self.recorder.save_frame(step, frames[obs.camera], quality)
-        record = StepRecord(step=step, started_at=started, proprioception=proprio, query=query,
-                            observations=observations, decision=decision, memory="")
+        finally:
+            self._save_frames(record, frames)
+        record.decision = decision
         self.listener.on_decision(step, decision)
         await self._act(record, action)
         record.success = self._check_success()
         record.memory, record.memory_tokens = self.memory.text, self.memory.tokens
         record.calls, record.latency_s = list(self.calls.records), round(time.perf_counter() - t0, 4)
         self.recorder.write_step(record)
+        self._pending = None
         self.records.append(record)
         self.history.append(record.text())
         self.listener.on_step(record)
         return record
 
-    async def _decide(self, ctx: StepContext, frames):
+    def _save_frames(self, record: StepRecord, frames: dict) -> None:
+        answered = {o.camera: o for o in record.observations}
+        for cam in self.cfg.profile.cameras:
+            obs = answered.get(cam.name)
+            if obs is None:  # a fault before the Monitors answered: keep the frame anyway
+                obs = Observation(camera=cam.name, answer="(no answer: the step was interrupted)")
+                record.observations.append(obs)
+            obs.frame = self.recorder.save_frame(record.step, frames[cam.name], cam.jpeg_quality)
+
+    def _write_interrupted_step(self, fault: str) -> None:
+        record, self._pending = self._pending, None
+        if record is None:
+            return
+        record.fault, record.memory, record.memory_tokens = fault, self.memory.text, self.memory.tokens
+        record.calls = list(self.calls.records)
+        self.recorder.write_step(record)
+
+    async def _decide(self, ctx: StepContext, frames, record: StepRecord):
+        """Fill ``record`` with the query and the answers as they arrive; return the decision."""
         if self.cfg.run.policy == "random":
             action = self._random_action()
-            obs = [Observation(camera=n, answer="(random policy: no monitor)") for n in frames]
-            return "", obs, Decision(reasoning="random policy", action=action.name,
-                                     parameters=action.parameters), action
+            record.observations = [Observation(camera=n, answer="(random policy: no monitor)") for n in frames]
+            return Decision(reasoning="random policy", action=action.name, parameters=action.parameters), action
         self.listener.on_phase(ctx.step, "controller: writing the visual query")
         previous = self.records[-1].decision.next_query if self.records else None
         query, conversation = await self.controller.write_query(ctx, previous)
+        record.query = query
         self.listener.on_query(ctx.step, query)
         self.listener.on_phase(ctx.step, f"monitors: looking ({len(frames)} camera(s))")
         observations = await self.monitors.observe(query, frames)
+        record.observations = observations
         self.listener.on_observations(ctx.step, observations)
         self.listener.on_phase(ctx.step, "controller: choosing the action")
-        decision, action = await self.controller.choose_action(conversation, observations)
-        return query, observations, decision, action
+        return await self.controller.choose_action(conversation, observations)
 
     def _random_action(self) -> ActionCall:
         action = self.rng.choice([a for a in self.actions if a.name != TASK_COMPLETE.name])

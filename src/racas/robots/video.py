@@ -29,7 +29,8 @@ class VideoSettings(BaseModel):
     payload_type: int = Field(default=96, ge=0, le=127, description="RTP payload type of udp:// sources")
     encoding: Literal["H264", "H265"] = Field(default="H264", description="codec of udp:// RTP sources")
     open_timeout_s: float = Field(default=5.0, gt=0, description="give up opening the stream after this")
-    read_timeout_s: float = Field(default=2.0, gt=0, description="a read blocked this long reopens the stream")
+    read_timeout_s: float = Field(default=3.0, gt=0, description="a read blocked this long reopens the stream; "
+                                  "keep it above the stream's keyframe interval")
     frame_timeout_s: float = Field(default=5.0, gt=0, description="wait for a frame newer than the last action")
     latency_s: float = Field(default=0.2, ge=0,
                              description="a frame must arrive this long after the action's end to count as new")
@@ -66,7 +67,7 @@ def resolve_source(source: str, settings: VideoSettings) -> OpenSpec:
     `` ! ``: a GStreamer pipeline (needs an OpenCV built with GStreamer); ``ffmpeg:URL``: URL
     handed to FFmpeg untouched; otherwise a file path or URL (rtsp://, http://...) for FFmpeg.
     """
-    opts = {"fflags": "nobuffer", **settings.ffmpeg_options}
+    opts = {"fflags": "nobuffer", "analyzeduration": "1000000", **settings.ffmpeg_options}  # 1 s probe: fast opens
     if re.fullmatch(r"\d+", source.strip()):
         return OpenSpec(int(source), "any", {}, True, f"device {source}")
     if " ! " in source:
@@ -76,7 +77,7 @@ def resolve_source(source: str, settings: VideoSettings) -> OpenSpec:
     url = urlparse(source)
     if url.scheme in RTP_SCHEMES:
         if not url.port:
-            raise ConfigError(source, [f"source: {source!r} has no port; expected e.g. udp://0.0.0.0:5600"])
+            raise ValueError(f"{source!r} has no port; expected e.g. udp://0.0.0.0:5600")
         sdp = sdp_text(url.hostname or "0.0.0.0", url.port, settings.payload_type, settings.encoding)
         return OpenSpec(f"rtp-{url.port}.sdp", "ffmpeg", {"protocol_whitelist": "file,udp,rtp", **opts}, True,
                         f"RTP/{settings.encoding} on UDP port {url.port}", sdp)
@@ -105,6 +106,8 @@ def open_capture(spec: OpenSpec, settings: VideoSettings) -> Any:
                            "pipeline; use udp://HOST:PORT for RTP/H.264, an .sdp file or an rtsp:// URL instead")
     params = [cv2.CAP_PROP_OPEN_TIMEOUT_MSEC, int(settings.open_timeout_s * 1000),
               cv2.CAP_PROP_READ_TIMEOUT_MSEC, int(settings.read_timeout_s * 1000)]
+    if spec.realtime and spec.backend == "ffmpeg":
+        params += [cv2.CAP_PROP_N_THREADS, 1]  # frame threading holds frames back: more latency, stale flushes
     with _ENV_LOCK:
         saved = {k: os.environ.get(k) for k in ("OPENCV_FFMPEG_CAPTURE_OPTIONS", "OPENCV_FFMPEG_LOGLEVEL")}
         os.environ["OPENCV_FFMPEG_CAPTURE_OPTIONS"] = "|".join(f"{k};{v}" for k, v in spec.options.items())
@@ -129,7 +132,10 @@ class VideoSource:
     def __init__(self, camera: str, source: str, settings: VideoSettings | None = None):
         self.camera, self.source = camera, source
         self.settings = settings or VideoSettings()
-        self.spec = resolve_source(source, self.settings)
+        try:
+            self.spec = resolve_source(source, self.settings)
+        except ValueError as exc:
+            raise ConfigError(f"camera {camera!r}", [f"source: {exc}"]) from None
         self._dir: tempfile.TemporaryDirectory | None = None
         self._open_spec = self.spec
         self._cond = threading.Condition()
@@ -180,8 +186,14 @@ class VideoSource:
         if not self.spec.realtime:
             fps = cap.get(_cv2().CAP_PROP_FPS) or 0.0
             period = 1.0 / fps if 0 < fps < 1000 else 0.04
+        read = 0
         while not self._stop.is_set():
+            began = time.monotonic()
             ok, image = cap.read()
+            slow = time.monotonic() - began >= 0.9 * self.settings.read_timeout_s
+            if ok and read and slow and self.spec.realtime:
+                ok = False  # the read timed out and FFmpeg flushed a held-back frame: not a fresh one
+            read += 1
             if not ok:
                 if not self.spec.realtime and self.settings.loop and self._frames:
                     cap.set(_cv2().CAP_PROP_POS_FRAMES, 0)

@@ -20,12 +20,22 @@ class ControlPlan:
     values: tuple[int, int, int, int]
     duration_s: float
     rate_hz: float
+    scale: float = 1.0  # the scale_param value asked for (1 without one)
+    mapping: tuple[int, int, int, int] = NEUTRAL  # the profile's values for this action, before scale and cap
     notes: list[str] = field(default_factory=list)  # how the request was clipped, for the result note
+    limits: str = ""  # the limits that applied, e.g. "max_thrust 1000 x speed_cap 0.5, max duration 2 s"
 
     @property
     def count(self) -> int:
         """Messages in the stream: one at t = 0, 1/rate, ... strictly before ``duration_s``."""
         return max(1, math.ceil(self.duration_s * self.rate_hz - 1e-9))
+
+    @property
+    def effective_scale(self) -> float:
+        """The scale really applied: the asked scale, reduced where the thrust cap clipped an axis."""
+        deflections = [(v - n, m - n) for v, m, n in zip(self.values, self.mapping, NEUTRAL, strict=True)]
+        ratios = [sent / declared for sent, declared in deflections if declared]
+        return max(ratios) if ratios else self.scale
 
     def fields(self, values: tuple[int, int, int, int] | None = None) -> str:
         x, y, z, r = values or self.values
@@ -65,14 +75,14 @@ def plan_action(action: ActionCall, mapping: ControlMapping, definition: ActionD
         notes.append(f"duration {duration:g} s clipped to {limit_s:g} s")
         duration = limit_s
     cap = settings.max_thrust * safety.speed_cap  # on the x/y/r scale; z's full scale is half of it
-    x = _clip(mapping.x * scale, cap, "x", notes)
-    y = _clip(mapping.y * scale, cap, "y", notes)
-    z = NEUTRAL_Z + _clip((mapping.z - NEUTRAL_Z) * scale, cap / 2, "z-500", notes)
-    r = _clip(mapping.r * scale, cap, "r", notes)
-    if notes:
-        notes.append(f"limit: max_thrust {settings.max_thrust} x speed_cap {safety.speed_cap:g}, "
-                     f"max duration {limit_s:g} s")
-    return ControlPlan(action.name, (x, y, z, r), max(duration, 0.0), settings.control_rate_hz, notes)
+    asked = (mapping.x * scale, mapping.y * scale, NEUTRAL_Z + (mapping.z - NEUTRAL_Z) * scale, mapping.r * scale)
+    x = _clip(asked[0], cap, "x", notes)
+    y = _clip(asked[1], cap, "y", notes)
+    z = NEUTRAL_Z + _clip(asked[2] - NEUTRAL_Z, cap / 2, "z-500", notes)
+    r = _clip(asked[3], cap, "r", notes)
+    limits = f"max_thrust {settings.max_thrust} x speed_cap {safety.speed_cap:g}, max duration {limit_s:g} s"
+    return ControlPlan(action.name, (x, y, z, r), max(duration, 0.0), settings.control_rate_hz, scale,
+                       (mapping.x, mapping.y, mapping.z, mapping.r), notes, limits)
 
 
 def preview_lines(plan: ControlPlan, target: int | str, idle_hz: float) -> list[str]:
@@ -83,5 +93,6 @@ def preview_lines(plan: ControlPlan, target: int | str, idle_hz: float) -> list[
     if idle_hz > 0:
         lines.append(f"MANUAL_CONTROL target={target} {plan.fields(NEUTRAL)} every {1 / idle_hz:g} s until "
                      "the next action (idle neutral)")
-    lines += [f"(clipped: {note})" for note in plan.notes]
+    if plan.notes:
+        lines.append(f"(clipped: {'; '.join(plan.notes)}; limits: {plan.limits})")
     return lines

@@ -37,6 +37,7 @@ class Telemetry:
     base_mode: int = 0
     custom_mode: int = 0
     heartbeat_at: float | None = None
+    heartbeats: int = 0  # vehicle heartbeats seen: a confirmation must come from one sent after the command
     messages: dict[str, Any] = field(default_factory=dict)
     received_at: dict[str, float] = field(default_factory=dict)
     acks: dict[int, int] = field(default_factory=dict)  # command -> latest MAV_RESULT
@@ -138,6 +139,7 @@ class VehicleLink:
             t.mav_type, t.autopilot = msg.type, msg.autopilot
             t.base_mode, t.custom_mode = msg.base_mode, msg.custom_mode
             t.heartbeat_at = time.monotonic()
+            t.heartbeats += 1
             self._state_lock.notify_all()
 
     def wait_for(self, predicate: Callable[[Telemetry], bool], timeout_s: float,
@@ -187,16 +189,33 @@ class VehicleLink:
         return None if result is None or result in GOOD_RESULTS else enum_name("MAV_RESULT", result)
 
     # -- commands with confirmation --
+    def _confirm(self, command: int, params: tuple[float, ...], done: Callable[[Telemetry], bool],
+                 timeout_s: float) -> bool:
+        """Send ``command`` (again each second) until a heartbeat received after it shows ``done``.
+
+        Returns False on a refusal (see ``refused``) or when nothing confirms it in ``timeout_s``.
+        """
+        mark: list[int] = []
+
+        def send() -> None:
+            if not mark:
+                mark.append(self.telemetry.heartbeats)
+            self.command_long(command, *params)
+
+        def settled(t: Telemetry) -> bool:
+            return self.refused(command) is not None or (bool(mark) and t.heartbeats > mark[0] and done(t))
+
+        return self.wait_for(settled, timeout_s, resend=send) and self.refused(command) is None
+
     def set_armed(self, armed: bool, timeout_s: float) -> None:
-        """Arm or disarm and wait for the heartbeat to confirm it; AdapterError otherwise."""
+        """Arm or disarm and wait for a fresh heartbeat to confirm it; AdapterError otherwise."""
         cmd = mavlink.MAV_CMD_COMPONENT_ARM_DISARM
-        ok = self.wait_for(lambda t: t.armed == armed or self.refused(cmd) is not None, timeout_s,
-                           resend=lambda: self.command_long(cmd, 1.0 if armed else 0.0))
+        ok = self._confirm(cmd, (1.0 if armed else 0.0,), lambda t: t.armed == armed, timeout_s)
         what = "arm" if armed else "disarm"
         if self.refused(cmd):
             raise AdapterError(f"the vehicle refused to {what} ({self.refused(cmd)}); check its pre-arm "
                                "messages in QGroundControl / BlueOS (leak, battery, sensors)")
-        if not ok or self.telemetry.armed != armed:
+        if not ok:
             raise AdapterError(f"the vehicle did not confirm {what}ing within {timeout_s:g} s")
 
     def send_disarm(self) -> None:
@@ -205,8 +224,6 @@ class VehicleLink:
             self.command_long(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0.0)
 
     def set_mode(self, mode_id: int, timeout_s: float) -> bool:
-        cmd = mavlink.MAV_CMD_DO_SET_MODE
-        flag = float(mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED)
-        return self.wait_for(lambda t: t.custom_mode == mode_id or self.refused(cmd) is not None, timeout_s,
-                             resend=lambda: self.command_long(cmd, flag, float(mode_id))) \
-            and self.telemetry.custom_mode == mode_id
+        """Switch to ArduPilot custom mode ``mode_id``; True once a fresh heartbeat shows it."""
+        params = (float(mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED), float(mode_id))
+        return self._confirm(mavlink.MAV_CMD_DO_SET_MODE, params, lambda t: t.custom_mode == mode_id, timeout_s)

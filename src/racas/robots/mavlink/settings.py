@@ -51,8 +51,12 @@ class MavlinkSettings(_Strict):
                                         "STABILIZE...); null leaves the mode alone")
     command_timeout_s: float = Field(default=5.0, gt=0, description="wait for a mode change or (dis)arming")
     arm: bool = Field(
-        default=False, description="arm the vehicle at connect; needs real_hardware: true too, so runs need --real")
+        default=False, description="let racas arm the vehicle (before its first action); needs real_hardware: true "
+                                   "too, so every run needs --real")
     disarm_on_stop: bool = Field(default=True, description="stop() disarms the vehicle when racas armed it")
+    stop_holdoff_s: float = Field(
+        default=0.5, ge=0, description="an action starting this soon after stop() is refused (an e-stop that "
+                                       "races a worker thread about to execute wins)")
     control_rate_hz: float = Field(default=10.0, gt=0, le=50, description="MANUAL_CONTROL rate during an action")
     idle_neutral_hz: float = Field(default=2.0, ge=0, le=50,
                                    description="neutral MANUAL_CONTROL rate between actions; 0 = none")
