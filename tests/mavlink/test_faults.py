@@ -41,7 +41,9 @@ async def test_link_drop_mid_action_ends_the_run_as_a_fault_with_the_record_inta
     assert "during surge_forward(thrust=0.5, duration_s=1.5)" in summary.detail
     assert "sent neutral and disarm" in summary.detail
     steps = read_steps(outcome, cfg)
-    assert [s["step"] for s in steps] == [1] and steps[0]["result"]["success"]
+    assert [s["step"] for s in steps] == [1, 2] and steps[0]["result"]["success"]
+    assert steps[0]["fault"] is None and steps[1]["result"] is None  # the interrupted step is kept, with its fault
+    assert steps[1]["fault"].startswith("AdapterError")
     assert summary.steps == 1
     assert sub.disarm_commands() and not sub.armed
     after = [c for c in sub.controls if c.t > sub.motion()[-1].t]

@@ -129,6 +129,8 @@ def test_link_drop_mid_run_ends_the_episode_as_a_fault_with_the_record_intact(tm
     assert summary.detail.startswith("AdapterError: move_forward: the link to rosbridge at ws://127.0.0.1:")
     assert "was lost mid-action" in summary.detail
     steps = read_steps(outcome, cfg)
-    assert [s["step"] for s in steps] == [1]
+    assert [s["step"] for s in steps] == [1, 2]
+    assert steps[0]["fault"] is None and steps[1]["result"] is None  # the interrupted step is kept, with its fault
+    assert steps[1]["fault"].startswith("AdapterError")
     assert steps[0]["result"]["success"] is True
     assert "published 10 x geometry_msgs/msg/TwistStamped" in json.dumps(steps[0]["result"])
