@@ -85,6 +85,7 @@ def _list_suites() -> None:
 @click.option("--policy", multiple=True, help="run only this policy (repeatable)")
 @click.option("--setting", multiple=True, help="run only this setting (repeatable)")
 @click.option("--seeds", help="seeds for every setting: a count (10) or a list (0,3,7)")
+@click.option("--max-steps", type=click.IntRange(1), help="step cap for every policy (overrides the suite's caps)")
 @click.option("--controller", help=MODEL_HELP + " (every racas policy)")
 @click.option("--monitor", help=MODEL_HELP + " (every racas policy)")
 @click.option("--curator", help=MODEL_HELP + " (every racas policy)")
@@ -100,8 +101,8 @@ def _list_suites() -> None:
 @click.option("--no-oracle", is_flag=True, help="do not compute the oracle minimum (it can take a minute per seed)")
 @click.option("--list", "list_suites", is_flag=True, help="list the built-in suites and exit")
 @click.option("--schema", is_flag=True, help="print the JSON Schema of a suite file and exit")
-def bench(suite, policy, setting, seeds, controller, monitor, curator, jobs, executor, address, max_model_calls,
-          out, resume_dir, fresh, skip_missing, no_oracle, list_suites, schema):
+def bench(suite, policy, setting, seeds, max_steps, controller, monitor, curator, jobs, executor, address,
+          max_model_calls, out, resume_dir, fresh, skip_missing, no_oracle, list_suites, schema):
     """Run SUITE (paper, smoke or a suite file): settings x policies x seeds, then tables and plots.
 
     An interrupted bench resumes where it stopped: run the same command again (or pass
@@ -127,6 +128,7 @@ def bench(suite, policy, setting, seeds, controller, monitor, curator, jobs, exe
         sys.exit(EXIT_BAD_INPUT)
     else:
         selection = _selection(policy, setting, _seeds(seeds), controller, monitor, curator, skip_missing, no_oracle)
+        selection.max_steps = max_steps
         results, resumed = prepare(suite, Path(out), selection, fresh)
     _report_plan(results, resumed)
     bar = ProgressBar(results.plan()["suite"])

@@ -48,6 +48,7 @@ def builtin_profile_dir(name: str) -> Path:
 
 from racas.cli import commands  # noqa: E402,F401  (registers the subcommands)
 from racas.cli import bench  # noqa: E402,F401
+from racas.cli import doctor  # noqa: E402,F401  (registers `racas doctor`)
 
 
 def main() -> None:

@@ -14,6 +14,8 @@ adapters = Registry(
         "fake": "racas.robots.fake:FakeRobot",
         "mujoco": "racas.robots.mujoco:MujocoRobot",
         "gymnasium": "racas.robots.gymnasium_adapter:GymnasiumRobot",
+        "ros2": "racas.robots.ros2:Ros2Robot",
+        "mavlink": "racas.robots.mavlink:MavlinkRobot",
     },
 )
 

@@ -29,7 +29,7 @@
     </body>
   </worldbody>
   <actuator>
-    <velocity name="left_wheel" joint="left_wheel" kv="2" ctrlrange="-20 20" forcerange="-4 4"/>
-    <velocity name="right_wheel" joint="right_wheel" kv="2" ctrlrange="-20 20" forcerange="-4 4"/>
+    <velocity name="left_wheel" joint="left_wheel" kv="2" ctrlrange="-20 20" forcerange="-1.5 1.5"/>
+    <velocity name="right_wheel" joint="right_wheel" kv="2" ctrlrange="-20 20" forcerange="-1.5 1.5"/>
   </actuator>
 </mujoco>

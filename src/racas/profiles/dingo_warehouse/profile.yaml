@@ -25,10 +25,10 @@ adapter:
   render: {shadows: false, reflections: false, skybox: false}
   actions:
     # wheel speeds in rad/s (wheel radius 0.05 m, track 0.47 m); ~1 m and ~45 deg per action
-    move_forward:  {ctrl: {left_wheel: 10.0, right_wheel: 10.0}, duration_s: 2.3, settle_s: 0.5}
-    move_backward: {ctrl: {left_wheel: -10.0, right_wheel: -10.0}, duration_s: 2.3, settle_s: 0.5}
-    rotate_left:   {ctrl: {left_wheel: -3.85, right_wheel: 3.85}, duration_s: 1.0, settle_s: 0.4}
-    rotate_right:  {ctrl: {left_wheel: 3.85, right_wheel: -3.85}, duration_s: 1.0, settle_s: 0.4}
+    move_forward:  {ctrl: {left_wheel: 9.35, right_wheel: 9.35}, duration_s: 2.3, settle_s: 0.5}
+    move_backward: {ctrl: {left_wheel: -9.2, right_wheel: -9.2}, duration_s: 2.3, settle_s: 0.5}
+    rotate_left:   {ctrl: {left_wheel: -3.87, right_wheel: 3.87}, duration_s: 1.0, settle_s: 0.4}
+    rotate_right:  {ctrl: {left_wheel: 3.87, right_wheel: -3.87}, duration_s: 1.0, settle_s: 0.4}
   proprioception: {body: base, frame: start}
   objects:
     - {name: fire extinguisher, bodies: [extinguisher]}
@@ -53,5 +53,5 @@ adapter:
         yaw_deg: [-180, 180]
     clearance_m: 0.15
     hidden: [fire extinguisher]
-    min_distance: [{body: base, target: fire extinguisher, minimum: 6.0}]
+    min_distance: [{body: base, target: fire extinguisher, minimum: 5.0, maximum: 12.0}]
   oracle: {body: base, position_step_m: 0.35, yaw_step_deg: 45}

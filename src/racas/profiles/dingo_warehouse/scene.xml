@@ -1,4 +1,4 @@
-<!-- A 20 x 30 m warehouse (x: -10..10, y: -15..15): four shelving rows with cartons, pallets,
+<!-- A 20 x 30 m warehouse (x: -10..10, y: -15..15): four shelving rows (eight racks) with cartons, pallets,
      a forklift, barrels, cones, and a red fire extinguisher placed by seed (see profile.yaml). -->
 <mujoco model="dingo_warehouse">
   <compiler angle="degree"/>
@@ -39,8 +39,11 @@
   <default>
     <default class="deco"><geom contype="0" conaffinity="0"/></default>
     <default class="rack">
-      <geom type="box" material="upright"/>
+      <geom type="box" material="upright" contype="0" conaffinity="0"/>
     </default>
+    <!-- invisible collision proxies (group 3 is not rendered): one simple shape per object
+         keeps the physics fast; the detailed geoms above are visual only -->
+    <default class="collider"><geom group="3" rgba="1 0 1 0.3"/></default>
   </default>
 
   <worldbody>
@@ -72,50 +75,59 @@
     <!-- floor markings: a yellow line along the front of every rack, and the cross aisles -->
     <replicate count="4" offset="4.33 0 0">
       <body name="floor_marking_" pos="-6.5 -1 0">
-        <geom class="deco" type="box" size="0.05 8.3 0.002" pos="0.68 0 0.002" material="yellow_paint"/>
-        <geom class="deco" type="box" size="0.05 8.3 0.002" pos="-0.68 0 0.002" material="yellow_paint"/>
+        <geom class="deco" type="box" size="0.05 3.8 0.002" pos="0.68 -4.5 0.002" material="yellow_paint"/>
+        <geom class="deco" type="box" size="0.05 3.8 0.002" pos="-0.68 -4.5 0.002" material="yellow_paint"/>
+        <geom class="deco" type="box" size="0.05 3.8 0.002" pos="0.68 4.5 0.002" material="yellow_paint"/>
+        <geom class="deco" type="box" size="0.05 3.8 0.002" pos="-0.68 4.5 0.002" material="yellow_paint"/>
       </body>
     </replicate>
     <geom class="deco" type="box" size="9.5 0.05 0.002" pos="0 -10.5 0.002" material="yellow_paint"/>
     <geom class="deco" type="box" size="9.5 0.05 0.002" pos="0 8.5 0.002" material="yellow_paint"/>
 
-    <!-- four shelving rows, 16 m long (y -9..7), 1 m deep, 3 levels, cartons on every level -->
+    <!-- four shelving rows (x = -6.5, -2.17, 2.16, 6.49), each two 7 m racks (y -9..-2 and
+         0..7) with a cross aisle between; 1 m deep, 3 levels, cartons on every level -->
     <replicate count="4" offset="4.33 0 0">
-      <body name="rack_" pos="-6.5 -1 0" childclass="rack">
-        <replicate count="9" offset="0 2 0">
-          <geom type="box" size="0.04 0.04 1.6" pos="0.46 -8 1.6"/>
-          <geom type="box" size="0.04 0.04 1.6" pos="-0.46 -8 1.6"/>
-          <geom type="box" size="0.46 0.02 0.02" pos="0 -8 0.9" material="upright"/>
-        </replicate>
-        <replicate count="3" offset="0 0 1.15">
-          <geom type="box" size="0.04 8 0.06" pos="0.46 0 0.2" material="beam"/>
-          <geom type="box" size="0.04 8 0.06" pos="-0.46 0 0.2" material="beam"/>
-          <geom type="box" size="0.45 8 0.015" pos="0 0 0.27" material="board"/>
-          <replicate count="8" offset="0 2 0">
-            <geom type="box" size="0.3 0.35 0.22" pos="0 -7.5 0.51" material="carton"/>
-            <geom type="box" size="0.28 0.25 0.17" pos="0.05 -6.6 0.46" material="carton_dark"/>
+      <replicate count="2" offset="0 9 0">
+        <body name="rack_" pos="-6.5 -5.5 0" childclass="rack">
+          <geom class="collider" type="box" size="0.5 3.54 1.6" pos="0 0 1.6"/>
+          <replicate count="5" offset="0 1.75 0">
+            <geom type="box" size="0.04 0.04 1.6" pos="0.46 -3.5 1.6"/>
+            <geom type="box" size="0.04 0.04 1.6" pos="-0.46 -3.5 1.6"/>
+            <geom type="box" size="0.46 0.02 0.02" pos="0 -3.5 0.9" material="upright"/>
           </replicate>
-        </replicate>
-      </body>
+          <replicate count="3" offset="0 0 1.15">
+            <geom type="box" size="0.04 3.5 0.06" pos="0.46 0 0.12" material="beam"/>
+            <geom type="box" size="0.04 3.5 0.06" pos="-0.46 0 0.12" material="beam"/>
+            <geom type="box" size="0.45 3.5 0.015" pos="0 0 0.19" material="board"/>
+            <replicate count="4" offset="0 1.75 0">
+              <geom type="box" size="0.3 0.35 0.22" pos="0 -3.05 0.43" material="carton"/>
+              <geom type="box" size="0.28 0.25 0.17" pos="0.05 -2.2 0.38" material="carton_dark"/>
+            </replicate>
+          </replicate>
+        </body>
+      </replicate>
     </replicate>
 
     <!-- pallets with stacked, wrapped cartons in the open areas -->
     <replicate count="4" offset="3.2 0 0">
-      <body name="pallet_a" pos="-6 -13 0">
+      <body name="pallet_a" pos="-6 -13 0" childclass="deco">
+        <geom class="collider" type="box" size="0.6 0.5 0.53" pos="0 0 0.53"/>
         <geom type="box" size="0.6 0.5 0.07" pos="0 0 0.07" material="pallet_wood"/>
         <geom type="box" size="0.55 0.45 0.45" pos="0 0 0.6" material="carton"/>
         <geom class="deco" type="box" size="0.57 0.47 0.44" pos="0 0 0.6" material="wrap"/>
       </body>
     </replicate>
     <replicate count="3" offset="4.5 0 0">
-      <body name="pallet_b" pos="-5 11.5 0">
+      <body name="pallet_b" pos="-5 11.5 0" childclass="deco">
+        <geom class="collider" type="box" size="0.6 0.5 0.62" pos="0 0 0.62"/>
         <geom type="box" size="0.6 0.5 0.07" pos="0 0 0.07" material="pallet_wood"/>
         <geom type="box" size="0.25 0.45 0.3" pos="-0.3 0 0.44" material="carton"/>
         <geom type="box" size="0.25 0.45 0.3" pos="0.3 0 0.44" material="carton_white"/>
         <geom type="box" size="0.25 0.2 0.25" pos="0.0 0 0.99" material="carton_dark"/>
       </body>
     </replicate>
-    <body name="pallet_stack" pos="8.5 12.5 0">
+    <body name="pallet_stack" pos="8.5 12.5 0" childclass="deco">
+      <geom class="collider" type="box" size="0.6 0.5 0.3" pos="0 0 0.3"/>
       <geom type="box" size="0.6 0.5 0.07" pos="0 0 0.07" material="pallet_wood"/>
       <geom type="box" size="0.6 0.5 0.07" pos="0 0 0.22" material="pallet_wood"/>
       <geom type="box" size="0.6 0.5 0.07" pos="0 0 0.37" material="pallet_wood"/>
@@ -123,7 +135,8 @@
     </body>
 
     <!-- a parked forklift -->
-    <body name="forklift" pos="6 -12.2 0" euler="0 0 90">
+    <body name="forklift" pos="6 -12.2 0" euler="0 0 90" childclass="deco">
+      <geom class="collider" type="box" size="1.5 0.62 1.0" pos="0.4 0 1.0"/>
       <geom type="box" size="0.9 0.55 0.45" pos="0 0 0.6" material="forklift"/>
       <geom type="box" size="0.35 0.5 0.05" pos="-0.25 0 1.7" material="black"/>
       <geom type="cylinder" size="0.03 0.55" pos="0.3 0.45 1.15" material="black"/>
@@ -141,19 +154,22 @@
 
     <!-- barrels and traffic cones -->
     <replicate count="3" offset="0.65 0 0">
-      <body name="barrel_" pos="-9.2 5.5 0">
+      <body name="barrel_" pos="-9.2 5.5 0" childclass="deco">
+        <geom class="collider" type="cylinder" size="0.3 0.44" pos="0 0 0.44"/>
         <geom type="cylinder" size="0.29 0.44" pos="0 0 0.44" material="barrel_blue"/>
         <geom class="deco" type="cylinder" size="0.295 0.02" pos="0 0 0.3" material="black"/>
         <geom class="deco" type="cylinder" size="0.295 0.02" pos="0 0 0.6" material="black"/>
       </body>
     </replicate>
-    <body name="cone_1" pos="0 -10.5 0">
+    <body name="cone_1" pos="0 -10.5 0" childclass="deco">
+      <geom class="collider" type="box" size="0.18 0.18 0.25" pos="0 0 0.25"/>
       <geom type="box" size="0.18 0.18 0.015" pos="0 0 0.015" material="cone_orange"/>
       <geom type="cylinder" size="0.1 0.17" pos="0 0 0.19" material="cone_orange"/>
       <geom class="deco" type="cylinder" size="0.103 0.03" pos="0 0 0.22" material="white"/>
       <geom type="cylinder" size="0.05 0.08" pos="0 0 0.42" material="cone_orange"/>
     </body>
-    <body name="cone_2" pos="0 8.5 0">
+    <body name="cone_2" pos="0 8.5 0" childclass="deco">
+      <geom class="collider" type="box" size="0.18 0.18 0.25" pos="0 0 0.25"/>
       <geom type="box" size="0.18 0.18 0.015" pos="0 0 0.015" material="cone_orange"/>
       <geom type="cylinder" size="0.1 0.17" pos="0 0 0.19" material="cone_orange"/>
       <geom class="deco" type="cylinder" size="0.103 0.03" pos="0 0 0.22" material="white"/>
@@ -161,10 +177,11 @@
     </body>
 
     <!-- the target: a red fire extinguisher on the floor (moved by seed) -->
-    <body name="extinguisher" pos="-9.5 12 0">
+    <body name="extinguisher" pos="-9.5 12 0" childclass="deco">
+      <geom class="collider" type="cylinder" size="0.12 0.35" pos="0 0 0.35"/>
       <geom name="ext_body" type="cylinder" size="0.09 0.24" pos="0 0 0.28" material="ext_red"/>
       <geom name="ext_shoulder" type="sphere" size="0.09" pos="0 0 0.52" material="ext_red"/>
-      <geom name="ext_label" class="deco" type="cylinder" size="0.092 0.07" pos="0 0 0.3" material="white"/>
+      <geom name="ext_label" type="cylinder" size="0.092 0.07" pos="0 0 0.3" material="white"/>
       <geom name="ext_base" type="cylinder" size="0.095 0.02" pos="0 0 0.03" material="black"/>
       <geom name="ext_valve" type="cylinder" size="0.025 0.04" pos="0 0 0.62" material="steel"/>
       <geom name="ext_handle" type="box" size="0.09 0.015 0.01" pos="0.04 0 0.67" euler="0 -12 0" material="black"/>

@@ -64,4 +64,17 @@ BACKEND = choose_backend()
 
 import mujoco  # noqa: E402  (must follow the backend choice)
 
-__all__ = ["BACKEND", "mujoco"]
+
+def context_class() -> type:
+    """The GL context class of the chosen backend, imported directly, so rendering works even
+    when something imported mujoco (and its default context) before racas chose."""
+    if BACKEND == "egl":
+        from mujoco.egl import GLContext
+    elif BACKEND == "osmesa":
+        from mujoco.osmesa import GLContext
+    else:
+        from mujoco.glfw import GLContext
+    return GLContext
+
+
+__all__ = ["BACKEND", "context_class", "mujoco"]

@@ -146,6 +146,20 @@ class MujocoRobot(RobotAdapter):
                                 note=note)
         return ActionResult(sent, True, outcome.sim_s, note=note)
 
+    def preview(self, action: ActionCall) -> list[str]:
+        """What ``execute`` would apply: controls, tracked joint targets, hold and settle."""
+        spec = self.settings.actions.get(action.name)
+        if spec is None:
+            return [f"{action.name}: unknown action (refused)"]
+        hold = f"{spec.duration_s:g} s" if spec.duration_s is not None else f"{spec.steps} steps"
+        lines = [f"actuator {name}: ctrl {value:g} for {hold}" for name, value in spec.ctrl.items()]
+        lines += [f"tracker {key}: {'+' if d >= 0 else ''}{d:g} (range -1..+1)"
+                  for key, d in spec.increment.items()]
+        lines += [f"tracker {key}: set to {v:g}" for key, v in spec.set.items()]
+        rest = ", ".join(f"{n} {v:g}" for n, v in (spec.brake or {}).items()) or "driven actuators 0"
+        lines.append(f"then brake ({rest}) and settle {spec.settle_s:g} s")
+        return lines
+
     def check_success(self, check: dict[str, Any] | None) -> bool:
         if not check:
             return False
@@ -153,13 +167,18 @@ class MujocoRobot(RobotAdapter):
         return self.checks.holds(check)
 
     def oracle_min_steps(self, check: dict[str, Any], max_depth: int = 25) -> int | None:
-        """Fewest actions that satisfy ``check`` from the current state (BFS in the simulator,
-        revisits pruned by a coarse pose key); None when not found within ``max_depth``.
-        The state is restored afterwards."""
+        """Fewest actions that satisfy ``check`` from the current state (a search over the
+        discrete actions in the simulator, revisits pruned by a coarse pose key); None when
+        none is found within ``max_depth``. The state is restored afterwards."""
+        plan = self.oracle_plan(check, max_depth)
+        return None if plan is None else len(plan)
+
+    def oracle_plan(self, check: dict[str, Any], max_depth: int = 25) -> list[str] | None:
+        """The action names of the shortest plan :meth:`oracle_min_steps` finds."""
         self._require()
         search = Search(self.scene, self.motion, self.checks, self.settings.oracle,
                         self.settings.proprioception.body)
-        return search.min_steps(check, max_depth)
+        return search.plan(check, max_depth)
 
     def stop(self) -> None:
         if self.scene is None:

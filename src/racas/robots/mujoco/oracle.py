@@ -1,9 +1,11 @@
-"""The oracle minimum number of actions: breadth-first search over the discrete actions."""
+"""The oracle minimum number of actions: a shortest-path search over the discrete actions."""
 
 from __future__ import annotations
 
+import heapq
+import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -13,19 +15,30 @@ from racas.robots.mujoco.motion import Motion
 from racas.robots.mujoco.scene import Scene
 from racas.robots.mujoco.settings import OracleSearch
 
+REACH_MARGIN = 1.1  # one action never moves the body further than this x the largest seen
 
-@dataclass
+
+@dataclass(order=True)
 class Node:
-    state: np.ndarray
-    tracker: dict[str, float]
+    f: int
+    neg_g: int
+    order: int
+    g: int = field(compare=False)
+    goal: bool = field(compare=False)
+    state: np.ndarray = field(compare=False, repr=False)
+    tracker: dict[str, float] = field(compare=False)
+    path: tuple[str, ...] = field(compare=False, default=())
 
 
 class Search:
-    """BFS from the current state; revisits are pruned by a coarse pose key.
+    """Breadth-first search in the simulator from the current state, in A* order.
 
-    For distance checks, a node is also dropped when even moving straight at the target by
-    the largest single-action displacement seen so far (x1.5) cannot reach it in the steps
-    left; the bound grows from the lower bound up to ``max_depth`` (iterative deepening).
+    Each node is a saved simulator state; each edge one action carried out in the physics.
+    A revisit of a coarse key (position/yaw bins of a body, tracker values) is pruned unless
+    it is reached in fewer actions. For a distance check, the admissible bound
+    ``ceil((distance - threshold) / reach)`` (reach = the largest single-action displacement
+    seen from the start, x1.1) orders the search and drops nodes that cannot finish within
+    ``max_depth``; for other checks the order is plain breadth-first.
     """
 
     def __init__(self, scene: Scene, motion: Motion, checks: Checks, spec: OracleSearch,
@@ -34,75 +47,81 @@ class Search:
         name = spec.body or body
         self.body = scene.id("body", name, "oracle.body") if name else None
         self.actions = list(motion.settings.actions)
+        self.counter = itertools.count()
+        self.expanded = 0
 
     def _key(self) -> tuple:
         parts: list[Any] = [round(v, 3) for v in self.motion.tracker.values()]
         if self.body is not None:
             pos = self.scene.data.xpos[self.body] / self.spec.position_step_m
-            yaw = math.degrees(self.scene.yaw(self.body)) / self.spec.yaw_step_deg
-            parts += [int(round(p)) for p in pos] + [int(round(yaw)) % round(360 / self.spec.yaw_step_deg)]
+            bins = round(360 / self.spec.yaw_step_deg)
+            yaw = round(math.degrees(self.scene.yaw(self.body)) / self.spec.yaw_step_deg) % bins
+            parts += [round(p) for p in pos] + [yaw]
         return tuple(parts)
 
-    def _node(self) -> Node:
-        return Node(self.scene.save(), dict(self.motion.tracker))
+    def _node(self, g: int, h: int, goal: bool, path: tuple[str, ...] = ()) -> Node:
+        return Node(g + h, -g, next(self.counter), g, goal, self.scene.save(),
+                    dict(self.motion.tracker), path)
 
     def _restore(self, node: Node) -> None:
         self.scene.restore(node.state)
         self.motion.tracker = dict(node.tracker)
 
-    def min_steps(self, check: dict[str, Any], max_depth: int) -> int | None:
-        start = self._node()
+    def plan(self, check: dict[str, Any], max_depth: int) -> list[str] | None:
+        """The shortest action sequence found that satisfies ``check`` (``[]``: it holds now)."""
+        spec, body, _ = self.checks.parse(check)
+        start = self._node(0, 0, False)
         try:
             if self.checks.holds(check):
-                return 0
-            spec, body, _ = self.checks.parse(check)
-            if not isinstance(spec, DistanceCheck):
-                return self._bfs(start, check, max_depth, None)
-            reach = self._max_reach(start, body)
-            if reach <= 0:
+                return []
+            reach = self._max_reach(start, body) if isinstance(spec, DistanceCheck) else 0.0
+            if isinstance(spec, DistanceCheck) and reach <= 0:
                 return None
-            bound = max(1, math.ceil((self.checks.distance(check) - spec.threshold) / reach))
-            while bound <= max_depth:
-                found = self._bfs(start, check, bound, (spec.threshold, reach))
-                if found is not None:
-                    return found
-                bound += 2
-            return None
+            return self._search(start, check, max_depth, reach)
         finally:
             self._restore(start)
 
+    def _heuristic(self, check: dict[str, Any], reach: float) -> int:
+        if reach <= 0:
+            return 0
+        spec, _, _ = self.checks.parse(check)
+        return max(0, math.ceil((self.checks.distance(check) - spec.threshold) / reach - 1e-9))
+
     def _max_reach(self, start: Node, body: int) -> float:
-        """Largest displacement of the checked body by one action (x1.5 for safety)."""
+        """Largest displacement of the checked body by one action from the start."""
         best = 0.0
         for action in self.actions:
             self._restore(start)
             before = self.scene.data.xpos[body].copy()
             if self.motion.run(action).refused is None:
                 best = max(best, float(np.linalg.norm(self.scene.data.xpos[body] - before)))
-        return 1.5 * best
+        return REACH_MARGIN * best
 
-    def _bfs(self, start: Node, check: dict[str, Any], depth_limit: int,
-             bound: tuple[float, float] | None) -> int | None:
+    def _search(self, start: Node, check: dict[str, Any], max_depth: int,
+                reach: float) -> list[str] | None:
         self._restore(start)
-        seen = {self._key()}
-        frontier = [start]
-        for depth in range(1, depth_limit + 1):
-            layer: list[Node] = []
-            for node in frontier:
-                for action in self.actions:
-                    self._restore(node)
-                    if self.motion.run(action).refused is not None:
-                        continue
-                    key = self._key()
-                    if key in seen:
-                        continue
-                    seen.add(key)
-                    if self.checks.holds(check):
-                        return depth
-                    if bound and self.checks.distance(check) - bound[0] > (depth_limit - depth) * bound[1]:
-                        continue
-                    layer.append(self._node())
-            if not layer:
+        best = {self._key(): 0}  # fewest actions found to each coarse pose
+        heap = [start]
+        while heap:
+            node = heapq.heappop(heap)
+            if node.goal:
+                return list(node.path)
+            self.expanded += 1
+            if self.expanded > self.spec.max_nodes:
                 return None
-            frontier = layer
+            for action in self.actions:
+                self._restore(node)
+                if self.motion.run(action).refused is not None:
+                    continue
+                key, g = self._key(), node.g + 1
+                if best.get(key, max_depth + 1) <= g:
+                    continue
+                best[key] = g
+                path = (*node.path, action)
+                if self.checks.holds(check):
+                    heapq.heappush(heap, self._node(g, 0, True, path))
+                    continue
+                h = self._heuristic(check, reach)
+                if g + h <= max_depth and g < max_depth:
+                    heapq.heappush(heap, self._node(g, h, False, path))
         return None

@@ -31,7 +31,10 @@ class Placer:
                        for name in spec.joints}
         for i, body in enumerate(self.bodies):
             self._check_movable(i, body)
-        self.geoms = {b: scene.geoms_of(scene.subtree(b)) for b in self.bodies}
+        self.geoms = {b: scene.geoms_of(scene.subtree(b), view=False) for b in self.bodies}
+        supports = [scene.id("body", n, f"randomize.supports[{i}]")
+                    for i, n in enumerate(spec.supports)]
+        self.exempt = set(scene.geoms_of(supports, view=False))
 
     def _check_movable(self, index: int, body: int) -> None:
         model = self.scene.model
@@ -77,7 +80,9 @@ class Placer:
         if p.choices:
             spot = p.choices[rng.integers(len(p.choices))]
             pos[0], pos[1] = spot[0], spot[1]
-            yaw = math.radians(spot[2]) if len(spot) > 2 else 0.0
+            if len(spot) == 4:
+                pos[2] = spot[2]
+            yaw = math.radians(spot[-1]) if len(spot) > 2 else 0.0
         for axis, rng_range in enumerate((p.x, p.y, p.z)):
             if rng_range is not None:
                 value = rng.uniform(*rng_range)
@@ -93,12 +98,13 @@ class Placer:
             data.qpos[adr + 3:adr + 7] = yaw_quat(yaw)
 
     def _clear(self, body: int) -> bool:
-        """No geometry of another body within the clearance of this one (floors excepted)."""
+        """No geometry of another body within the clearance of this one (planes and the
+        declared supports excepted)."""
         model, data = self.scene.model, self.scene.data
         mine = self.geoms[body]
         gap = self.spec.clearance_m
-        own = set(mine)
-        others = [g for g in range(model.ngeom) if g not in own and model.geom_type[g] != PLANE
+        skip = set(mine) | self.exempt
+        others = [g for g in range(model.ngeom) if g not in skip and model.geom_type[g] != PLANE
                   and model.geom_contype[g] | model.geom_conaffinity[g]]
         if not mine or not others:
             return True
@@ -119,6 +125,6 @@ class Placer:
             body = self.scene.id("body", rule.body, "randomize.min_distance.body")
             target = self.scene.target(rule.target, "randomize.min_distance.target")
             gap = np.linalg.norm(self.scene.data.xpos[body] - self.scene.position(target))
-            if gap < rule.minimum:
+            if gap < rule.minimum or (rule.maximum is not None and gap > rule.maximum):
                 return False
         return True

@@ -10,13 +10,67 @@ from typing import Any, TypeVar
 import numpy as np
 
 from racas.config.profile import CameraDef
-from racas.robots.mujoco._gl import mujoco
+from racas.errors import AdapterError
+from racas.robots.mujoco._gl import BACKEND, context_class, mujoco
 from racas.robots.mujoco.scene import Instance, Scene
 from racas.robots.mujoco.settings import RenderSettings
 
 T = TypeVar("T")
 GEOM = int(mujoco.mjtObj.mjOBJ_GEOM)
 FLAGS = mujoco.mjtRndFlag
+
+
+class Canvas:
+    """One GL context and MuJoCo render context, sized for the largest camera; any view is
+    drawn into the lower-left corner of the offscreen buffer and read back."""
+
+    def __init__(self, model, render: RenderSettings):
+        self.model = model
+        width, height = model.vis.global_.offwidth, model.vis.global_.offheight
+        self.gl = context_class()(width, height)
+        self.gl.make_current()
+        self.context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_50)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self.context)
+        self.scene = mujoco.MjvScene(model, maxgeom=max(1000, 2 * model.ngeom + 100))
+        flags = self.scene.flags
+        flags[FLAGS.mjRND_SHADOW] = render.shadows
+        flags[FLAGS.mjRND_REFLECTION] = render.reflections
+        flags[FLAGS.mjRND_SKYBOX] = render.skybox
+        flags[FLAGS.mjRND_FOG] = render.fog
+        flags[FLAGS.mjRND_HAZE] = False
+        self.camera = mujoco.MjvCamera()
+        self.camera.type = mujoco.mjtCamera.mjCAMERA_FIXED
+
+    def draw(self, data, option, cam_id: int, size: tuple[int, int], segment: bool) -> np.ndarray:
+        """RGB (h, w, 3) uint8, or with ``segment`` (h, w, 2) int32 of (object id, type)."""
+        self.gl.make_current()
+        self.camera.fixedcamid = cam_id
+        mujoco.mjv_updateScene(self.model, data, option, None, self.camera,
+                               mujoco.mjtCatBit.mjCAT_ALL, self.scene)
+        self.scene.flags[FLAGS.mjRND_SEGMENT] = segment
+        self.scene.flags[FLAGS.mjRND_IDCOLOR] = segment
+        rect = mujoco.MjrRect(0, 0, size[0], size[1])
+        mujoco.mjr_render(rect, self.scene, self.context)
+        pixels = np.empty((size[1], size[0], 3), dtype=np.uint8)
+        mujoco.mjr_readPixels(pixels, None, rect, self.context)
+        pixels = np.flipud(pixels)
+        return self._decode(pixels) if segment else np.ascontiguousarray(pixels)
+
+    def _decode(self, pixels: np.ndarray) -> np.ndarray:
+        """Segment colours -> (object id, object type); background -> (-1, -1)."""
+        rgb = pixels.astype(np.int32)
+        segid = rgb[..., 0] + rgb[..., 1] * 256 + rgb[..., 2] * 65536
+        table = np.full((self.scene.ngeom + 1, 2), -1, dtype=np.int32)
+        for i in range(self.scene.ngeom):
+            geom = self.scene.geoms[i]
+            if geom.segid >= 0:
+                table[geom.segid + 1] = (geom.objid, geom.objtype)
+        return table[np.clip(segid, 0, self.scene.ngeom)]
+
+    def close(self) -> None:
+        self.gl.make_current()
+        self.context.free()
+        self.gl.free()
 
 
 @dataclass
@@ -41,15 +95,15 @@ class Cameras:
     def __init__(self, scene: Scene, cameras: list[CameraDef], render: RenderSettings):
         self.scene, self.render_settings = scene, render
         self.views = [self._view(i, c) for i, c in enumerate(cameras)]
-        vis = scene.model.vis
+        vis = scene.view_model.vis
         vis.global_.offwidth = max([vis.global_.offwidth] + [v.size[0] for v in self.views])
         vis.global_.offheight = max([vis.global_.offheight] + [v.size[1] for v in self.views])
         vis.quality.offsamples = 4 if render.antialias else 0
         self.option = mujoco.MjvOption()
         self.option.sitegroup[:] = 0  # sites are markers for physics, never seen by a camera
-        self._renderers: dict[tuple[int, int], Any] = {}
+        self._canvas: Canvas | None = None
         self._gl: ThreadPoolExecutor | None = ThreadPoolExecutor(1, thread_name_prefix="racas-gl")
-        self.geom_instance = np.full(scene.model.ngeom + 1, -1, dtype=np.int32)
+        self.geom_instance = np.full(scene.view_model.ngeom + 1, -1, dtype=np.int32)
         for k, inst in enumerate(scene.instances):
             self.geom_instance[inst.geoms] = k
 
@@ -71,31 +125,22 @@ class Cameras:
             raise RuntimeError("the cameras are closed")
         return self._gl.submit(fn).result()
 
-    def _renderer(self, size: tuple[int, int]):
-        if size not in self._renderers:
-            renderer = mujoco.Renderer(self.scene.model, height=size[1], width=size[0])
-            flags, rs = renderer.scene.flags, self.render_settings
-            flags[FLAGS.mjRND_SHADOW] = rs.shadows
-            flags[FLAGS.mjRND_REFLECTION] = rs.reflections
-            flags[FLAGS.mjRND_SKYBOX] = rs.skybox
-            flags[FLAGS.mjRND_FOG] = rs.fog
-            flags[FLAGS.mjRND_HAZE] = False
-            self._renderers[size] = renderer
-        return self._renderers[size]
-
     def _draw(self, view: View, size: tuple[int, int], segment: bool) -> np.ndarray:
-        renderer = self._renderer(size)
-        if segment:
-            renderer.enable_segmentation_rendering()
-        else:
-            renderer.disable_segmentation_rendering()
-        renderer.update_scene(self.scene.data, camera=view.cam_id, scene_option=self.option)
-        return renderer.render()
+        if self._canvas is None:
+            try:
+                self._canvas = Canvas(self.scene.view_model, self.render_settings)
+            except Exception as exc:  # GL failures come in many types
+                raise AdapterError(
+                    f"offscreen rendering failed with MUJOCO_GL={BACKEND!r}: {exc}. Set "
+                    "MUJOCO_GL=egl (GPU or Mesa EGL) or MUJOCO_GL=osmesa (apt install "
+                    "libosmesa6) before starting Python") from exc
+        return self._canvas.draw(self.scene.view_data, self.option, view.cam_id, size, segment)
 
     # -- public --
     def rgb(self, name: str) -> np.ndarray:
         """The camera's image at its native resolution, (height, width, 3) uint8."""
         view = self.view(name)
+        self.scene.sync()
         return self._on_gl(lambda: self._draw(view, view.size, segment=False))
 
     def geom_ids(self, name: str, full: bool = False) -> np.ndarray:
@@ -103,13 +148,26 @@ class Cameras:
         (or native when ``full``)."""
         view = self.view(name)
         size = view.seg_size(full)
+        self.scene.sync()
         seg = self._on_gl(lambda: self._draw(view, size, segment=True))
         scale_x, scale_y = size[0] / view.size[0], size[1] / view.size[1]
         x, y, w, h = view.crop
         x0, y0 = round(x * scale_x), round(y * scale_y)
         x1, y1 = max(x0 + 1, round((x + w) * scale_x)), max(y0 + 1, round((y + h) * scale_y))
         seg = seg[y0:y1, x0:x1]
-        return np.where(seg[..., 1] == GEOM, seg[..., 0], -1)
+        ids = np.where(seg[..., 1] == GEOM, seg[..., 0], -1)
+        return self._within_visibility(ids, view)
+
+    def _within_visibility(self, ids: np.ndarray, view: View) -> np.ndarray:
+        """Geoms beyond ``visibility_m`` (nearest point) are unseen, as in murky water."""
+        limit = self.render_settings.visibility_m
+        if limit is None:
+            return ids
+        data, model = self.scene.view_data, self.scene.view_model
+        seen = np.unique(ids[ids >= 0])
+        reach = np.linalg.norm(data.geom_xpos[seen] - data.cam_xpos[view.cam_id], axis=1)
+        far = seen[reach - model.geom_rbound[seen] > limit]
+        return np.where(np.isin(ids, far), -1, ids) if far.size else ids
 
     def share(self, name: str, instances: list[Instance], full: bool = False) -> float:
         """Fraction of the (cropped) image covered by the instances' geoms."""
@@ -130,7 +188,7 @@ class Cameras:
         pixels = np.bincount(labels, minlength=count)
         sum_x = np.bincount(labels, weights=xs + 0.5, minlength=count)
         sum_y = np.bincount(labels, weights=ys + 0.5, minlength=count)
-        cam_pos = self.scene.data.cam_xpos[self.view(name).cam_id]
+        cam_pos = self.scene.view_data.cam_xpos[self.view(name).cam_id]
         objects = []
         for k in np.argsort(-pixels):
             share = pixels[k] / ids.size
@@ -147,18 +205,15 @@ class Cameras:
             return
         gl, self._gl = self._gl, None
 
-        def free() -> None:
-            for renderer in self._renderers.values():
-                renderer.close()
-            self._renderers.clear()
-
-        gl.submit(free).result()
+        if self._canvas is not None:
+            gl.submit(self._canvas.close).result()
+            self._canvas = None
         gl.shutdown(wait=True)
 
 
 def _describe(scene: Scene, inst: Instance, share: float, cx: float, cy: float,
               cam_pos: np.ndarray, geoms: set[int]) -> dict[str, Any]:
-    distance = min(float(np.linalg.norm(scene.data.geom_xpos[g] - cam_pos)) for g in geoms)
+    distance = min(float(np.linalg.norm(scene.view_data.geom_xpos[g] - cam_pos)) for g in geoms)
     return {
         "name": inst.name,
         "pixel_share": round(float(share), 5),

@@ -33,7 +33,10 @@ class Instance:
 
 
 class Scene:
-    """MjModel + MjData of one profile, with checked name lookups."""
+    """One profile's world, compiled twice from the MJCF: ``model``/``data`` for physics
+    without the visual-only geoms (contype = conaffinity = 0; MuJoCo's ``discardvisual``,
+    inertia unchanged), which makes stepping several times faster in detailed worlds, and
+    ``view_model``/``view_data`` with everything, synchronised before each render."""
 
     def __init__(self, path: Path, settings: MujocoSettings, where: str):
         self.where, self.file = where, path.name
@@ -41,27 +44,47 @@ class Scene:
             raise ConfigError(where, [f"adapter.scene: {str(path)!r} not found; expected an MJCF "
                                       "file relative to the profile folder"])
         try:
-            self.model = mujoco.MjModel.from_xml_path(str(path))
+            spec = mujoco.MjSpec.from_file(str(path))
+            self.view_model = spec.compile()
+            spec.compiler.discardvisual = True
+            self.model = spec.compile()
         except ValueError as exc:
             raise ConfigError(str(path), [f"(MJCF): {exc}"]) from None
-        if settings.timestep:
-            self.model.opt.timestep = settings.timestep
+        if (self.model.nbody, self.model.nq, self.model.nv) != (
+                self.view_model.nbody, self.view_model.nq, self.view_model.nv):
+            self.model = self.view_model  # cannot happen in MuJoCo 3; stay correct if it does
+        for model in {id(m): m for m in (self.model, self.view_model)}.values():
+            if settings.timestep:
+                model.opt.timestep = settings.timestep
         self.data = mujoco.MjData(self.model)
+        self.view_data = mujoco.MjData(self.view_model) if self.view_model is not self.model \
+            else self.data
         self.body_pos0 = self.model.body_pos.copy()
         self.body_quat0 = self.model.body_quat.copy()
         self.instances = self._index_objects(settings.objects)
         mujoco.mj_forward(self.model, self.data)
 
+    def sync(self) -> None:
+        """Bring the render copy to the physics state (and moved static bodies)."""
+        if self.view_data is self.data:
+            return
+        self.view_model.body_pos[:] = self.model.body_pos
+        self.view_model.body_quat[:] = self.model.body_quat
+        mujoco.mj_setState(self.view_model, self.view_data, self.save(), STATE)
+        mujoco.mj_forward(self.view_model, self.view_data)
+
     # -- names --
     def names(self, kind: str) -> list[str]:
-        count = {"body": self.model.nbody, "joint": self.model.njnt, "actuator": self.model.nu,
-                 "camera": self.model.ncam, "geom": self.model.ngeom}[kind]
-        found = (mujoco.mj_id2name(self.model, KINDS[kind], i) for i in range(count))
+        model = self.view_model
+        count = {"body": model.nbody, "joint": model.njnt, "actuator": model.nu,
+                 "camera": model.ncam, "geom": model.ngeom}[kind]
+        found = (mujoco.mj_id2name(model, KINDS[kind], i) for i in range(count))
         return [n for n in found if n]
 
     def id(self, kind: str, name: str, field_path: str) -> int:
         """The id of a named element, or a ConfigError that lists what exists."""
-        index = mujoco.mj_name2id(self.model, KINDS[kind], name)
+        model = self.view_model if kind == "geom" else self.model
+        index = mujoco.mj_name2id(model, KINDS[kind], name)
         if index < 0:
             known = self.names(kind)
             shown = ", ".join(known[:25]) + (" ..." if len(known) > 25 else "")
@@ -77,14 +100,18 @@ class Scene:
         """The body and all bodies below it."""
         parents = self.model.body_parentid
         out = [body]
+        inside = {body}
         for b in range(body + 1, self.model.nbody):
-            if parents[b] in out:
+            if parents[b] in inside:
                 out.append(b)
+                inside.add(b)
         return out
 
-    def geoms_of(self, bodies: list[int]) -> list[int]:
+    def geoms_of(self, bodies: list[int], view: bool = True) -> list[int]:
+        """Geoms of these bodies, as ids of the render model (or of the physics model)."""
+        model = self.view_model if view else self.model
         wanted = set(bodies)
-        return [g for g in range(self.model.ngeom) if int(self.model.geom_bodyid[g]) in wanted]
+        return [g for g in range(model.ngeom) if int(model.geom_bodyid[g]) in wanted]
 
     def _index_objects(self, objects: list[ObjectDef]) -> list[Instance]:
         instances: list[Instance] = []
@@ -137,3 +164,4 @@ class Scene:
         self.model.body_quat[:] = self.body_quat0
         mujoco.mj_resetData(self.model, self.data)
         mujoco.mj_forward(self.model, self.data)
+        self.sync()

@@ -24,9 +24,12 @@ class RenderSettings(Strict):
     ground_truth: bool = Field(
         default=True, description="put segmentation ground truth on frames (oracle perception)")
     segmentation_max_side: int = Field(
-        default=320, ge=16, description="longest side of the (cropped) segmentation image")
+        default=256, ge=16, description="longest side of the (cropped) segmentation image")
     min_report_share: float = Field(
         default=0.0005, ge=0, le=1, description="smallest pixel share reported as visible")
+    visibility_m: float | None = Field(
+        default=None, gt=0, description="objects farther from the camera count as unseen "
+        "(murky water; keep it near the fog's end)")
 
 
 class ActionSpec(Strict):
@@ -71,7 +74,8 @@ class Placement(Strict):
 
     body: str
     choices: list[list[float]] | None = Field(
-        default=None, description="spots [x, y] or [x, y, yaw_deg]; ranges then add offsets")
+        default=None, description="spots [x, y], [x, y, yaw_deg] or [x, y, z, yaw_deg]; "
+        "x/y ranges then add offsets")
     x: Range | None = None
     y: Range | None = None
     z: Range | None = None
@@ -79,9 +83,12 @@ class Placement(Strict):
 
 
 class StartDistance(Strict):
+    """Keeps the start neither trivially close to nor hopelessly far from a target."""
+
     body: str
     target: str = Field(description="object name or MJCF body")
-    minimum: float = Field(ge=0, description="metres")
+    minimum: float = Field(default=0.0, ge=0, description="metres")
+    maximum: float | None = Field(default=None, gt=0, description="metres")
 
 
 class Randomisation(Strict):
@@ -90,6 +97,8 @@ class Randomisation(Strict):
     placements: list[Placement] = Field(default_factory=list)
     joints: dict[str, Range] = Field(default_factory=dict, description="joint -> qpos range")
     clearance_m: float = Field(default=0.05, ge=0, description="gap kept to other geometry")
+    supports: list[str] = Field(
+        default_factory=list, description="bodies exempt from the clearance (floors that are boxes)")
     hidden: list[str] = Field(default_factory=list, description="objects never visible at the start")
     min_distance: list[StartDistance] = Field(default_factory=list)
     max_tries: int = Field(default=300, ge=1)
@@ -134,6 +143,7 @@ class OracleSearch(Strict):
     body: str | None = Field(default=None, description="default: proprioception.body")
     position_step_m: float = Field(default=0.25, gt=0)
     yaw_step_deg: float = Field(default=15.0, gt=0)
+    max_nodes: int = Field(default=20000, ge=1, description="expansions before giving up")
 
 
 class MujocoSettings(Strict):

@@ -1,0 +1,1 @@
+"""racas bench: settings x policies x seeds, with the paper's statistics, plots and scale-out."""

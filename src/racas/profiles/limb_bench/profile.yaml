@@ -1,0 +1,62 @@
+# The Alhakami et al. limb on a cluttered lab bench (MuJoCo): four servo axes driven by
+# position actuators and tracked in [-1, 1]; each directional action moves one axis by half
+# its range (as in the authors' code), so an axis has three positions (-1, 0, +1) and a move
+# past a limit is refused. Four of the onboard cameras, 100x100 px each, 45 deg field of view (upscaling for the
+# VLM is a camera-chain option: cameras[].resize / upscale).
+name: limb_bench
+description_file: robot.md
+actions_file: actions.json
+cameras:
+  - {name: front, description: "on the wrist, looking along the arm", resolution: [100, 100], source: front}
+  - {name: up, description: "on top of the wrist, looking 40 deg above the arm", resolution: [100, 100], source: up}
+  - {name: down, description: "under the wrist, looking 40 deg below the arm", resolution: [100, 100], source: down}
+  - {name: tip, description: "at the finger tip, looking along the finger", resolution: [100, 100], source: tip}
+safe_action: null
+adapter:
+  type: mujoco
+  scene: scene.xml
+  settle_on_reset_s: 1.0
+  render: {shadows: false, reflections: false, skybox: false, segmentation_max_side: 100}
+  tracker:
+    horizontal: {joint: horizontal, actuator: horizontal}
+    vertical: {joint: vertical, actuator: vertical}
+    rotation: {joint: rotation, actuator: rotation}
+    finger: {joint: finger, actuator: finger}
+  actions:
+    move_left:      {increment: {horizontal: 1.0}, duration_s: 1.0, settle_s: 0.5}
+    move_right:     {increment: {horizontal: -1.0}, duration_s: 1.0, settle_s: 0.5}
+    move_up:        {increment: {vertical: 1.0}, duration_s: 1.0, settle_s: 0.5}
+    move_down:      {increment: {vertical: -1.0}, duration_s: 1.0, settle_s: 0.5}
+    rotate_cw:      {increment: {rotation: 1.0}, duration_s: 1.0, settle_s: 0.5}
+    rotate_ccw:     {increment: {rotation: -1.0}, duration_s: 1.0, settle_s: 0.5}
+    bend_finger:    {increment: {finger: 1.0}, duration_s: 1.0, settle_s: 0.5}
+    extend_finger:  {increment: {finger: -1.0}, duration_s: 1.0, settle_s: 0.5}
+    reset_position: {set: {horizontal: 0, vertical: 0, rotation: 0, finger: 0}, duration_s: 1.5, settle_s: 0.5}
+  proprioception: {tracker: true}
+  objects:
+    - {name: fire extinguisher, bodies: [extinguisher]}
+    - {name: computer monitor, bodies: [monitor]}
+    - {name: keyboard, bodies: [keyboard]}
+    - {name: oscilloscope, bodies: [oscilloscope]}
+    - {name: blue toolbox, bodies: [toolbox]}
+    - {name: orange parts drawers, bodies: [parts_drawers]}
+    - {name: stack of books, bodies: [books]}
+    - {name: mug, bodies: [mug]}
+    - {name: cable spool, bodies: [cable_spool]}
+    - {name: cardboard box, bodies: [small_box, floor_box]}
+    - {name: soldering station, bodies: [soldering_station]}
+    - {name: shelf, bodies: [shelf_left]}
+    - {name: grey cabinet, bodies: [cabinet_right]}
+    - {name: stool, bodies: [stool]}
+    - {name: lab bench, bodies: [bench]}
+  randomize:
+    placements:
+      - body: extinguisher
+        # on the floor beside and behind the bench: 2-3 moves from the start pose
+        choices: [[-0.9, 1.2], [-0.8, -1.3], [1.0, 1.6], [2.6, -2.1], [0.8, 0.75], [0.8, -0.75],
+                  [1.5, -1.0]]
+        x: [-0.1, 0.1]
+        y: [-0.1, 0.1]
+        yaw_deg: [-180, 180]
+    clearance_m: 0.0
+    hidden: [fire extinguisher]
