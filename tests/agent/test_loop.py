@@ -72,11 +72,11 @@ async def test_monitors_run_concurrently(tmp_path, cameras):
     outcome = await run(cfg, monitor=scripted(default="nothing", delay_s=0.2))
     step = read_steps(outcome, cfg)[0]
     monitor_calls = [c for c in step["calls"] if c["role"] == "monitor"]
-    assert len(monitor_calls) == cameras
+    assert len(monitor_calls) == cameras and all(c["latency_s"] >= 0.2 for c in monitor_calls)
     starts = [c["started_s"] for c in monitor_calls]
+    ends = [c["started_s"] + c["latency_s"] for c in monitor_calls]
     assert max(starts) - min(starts) < 0.1
-    if cameras > 2:  # sequential calls would take at least 0.6 s
-        assert step["latency_s"] < 0.2 + 0.3
+    assert max(ends) - min(starts) < 0.2 + 0.15  # one after another would take 0.2 s x cameras
 
 
 async def test_curator_overlaps_with_execution(tmp_path):

@@ -23,7 +23,6 @@ from racas.agent.actions import TASK_COMPLETE
 from racas.agent.session import run_episode
 from racas.cli.main import builtin_profile_dir
 from racas.config.run import ModelSpec, load_run
-from racas.errors import ModelError
 from racas.models.base import Message
 from racas.models.openai_provider import OpenAIProvider
 
@@ -110,10 +109,8 @@ async def test_a_few_steps_through_the_server(llama_server, tmp_path):
     assert validated, [s["decision"]["errors"] for s in steps]
 
 
-@pytest.mark.xfail(strict=True, raises=ModelError, reason=(
-    "llama-cpp-python's server answers a json_schema response_format with HTTP 500 (a pydantic "
-    "literal_error: 'text' or 'json_object' expected), which the openai provider's auto probe "
-    "treats as a server failure rather than a refused mode, so it does not go on to json_object"))
+# llama-cpp-python's server answers a json_schema response_format with HTTP 500 (a pydantic
+# literal_error naming response_format); the auto probe must read that as a refused mode.
 async def test_auto_mode_falls_back_to_json_object(llama_server):
     spec = ModelSpec(provider="openai", model="smollm2", base_url=llama_server, structured_output="auto",
                      max_tokens=24, max_retries=0, timeout_s=120)

@@ -296,6 +296,25 @@ async def test_auto_falls_back_to_json_object_and_remembers(server):
     assert [b["response_format"]["type"] for b in server.bodies] == kinds + ["json_object"]
 
 
+async def test_auto_reads_llama_cpp_500_literal_error_as_a_refusal(server):
+    literal = (500, {"error": {"message": "1 validation error: response_format.type: Input should be 'text' or "
+                               "'json_object' [type=literal_error, input_value='json_schema']", "type": "server_error"}})
+    server.script = [literal]
+    server.content = json.dumps(ANSWER)
+    provider = make(server, max_retries=0)
+    reply = await provider.complete(chat(), schema=SCHEMA)
+    assert [b["response_format"]["type"] for b in server.bodies] == ["json_schema", "json_object"]
+    assert (reply.mode, reply.data) == ("json_object", ANSWER)
+
+
+async def test_a_plain_500_is_not_a_refusal(server):
+    server.script = [error_reply(500, "internal failure")]
+    provider = make(server, max_retries=0)
+    with pytest.raises(ModelError, match="HTTP 500"):
+        await provider.complete(chat(), schema=SCHEMA)
+    assert len(server.bodies) == 1
+
+
 async def test_auto_probes_once_for_concurrent_calls(server):
     server.reject_json_schema = True
     server.content = json.dumps(ANSWER)

@@ -185,10 +185,17 @@ def extract_object(text: str) -> dict[str, Any] | None:
 
 
 def is_mode_rejection(exc: openai.APIStatusError) -> bool:
-    """A 400/422 saying the server does not support the structured-output mode tried."""
+    """A 400/422 saying the server does not support the structured-output mode tried.
+
+    llama-cpp-python's server answers an unknown ``response_format`` type with a 500 whose
+    body is a validation error naming ``response_format`` (a pydantic ``literal_error``);
+    that counts too, but a 500 without such a body is a server failure, not a refusal.
+    """
+    detail = f"{exc.message} {json.dumps(exc.body, default=str)}".lower()
+    if exc.status_code == 500:
+        return "response_format" in detail and ("literal_error" in detail or "json_object" in detail)
     if exc.status_code not in (400, 422):
         return False
-    detail = f"{exc.message} {json.dumps(exc.body, default=str)}".lower()
     return any(hint in detail for hint in REJECTION_HINTS)
 
 
