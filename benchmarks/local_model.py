@@ -21,7 +21,7 @@ import platform
 import statistics
 import tempfile
 import time
-from collections import defaultdict
+from collections import Counter, defaultdict
 from pathlib import Path
 
 from racas.agent.session import run_episode
@@ -57,8 +57,9 @@ def throughput(model: str, n_threads: int | None, repeats: int = 3) -> dict:
         t0 = time.perf_counter()
         first = llama.create_completion(PROMPT, max_tokens=1, temperature=0.0)
         prompt_rates.append(first["usage"]["prompt_tokens"] / (time.perf_counter() - t0))
-        t0 = time.perf_counter()
-        out = llama.create_completion(PROMPT, max_tokens=128, temperature=0.0)
+        t0 = time.perf_counter()  # the prompt is cached now; end-of-text is banned so 128 tokens come
+        out = llama.create_completion(PROMPT, max_tokens=128, temperature=0.0,
+                                      logit_bias={llama.token_eos(): -1e9})
         gen_rates.append(out["usage"]["completion_tokens"] / (time.perf_counter() - t0))
     size_mb = provider.path.stat().st_size / 2**20
     unload_all()
@@ -91,6 +92,7 @@ def episode(policy: str, seed: int, max_steps: int | None, out: Path, model: str
             "time_limit_s": cfg.task.time_limit_s, "success": summary.success,
             "steps": summary.steps, "stop_reason": summary.stop_reason,
             "wall_s": round(summary.wall_time_s, 1), "timing": step_timing(steps),
+            "actions": dict(Counter(s["decision"]["action"] for s in steps)),
             "fallbacks": sum(s["decision"]["fallback"] for s in steps),
             "retries": sum(s["decision"]["attempts"] > 1 for s in steps)}
 

@@ -9,8 +9,9 @@ Usage::
 
 One agent step = one action (its whole hold + settle in the physics) and one capture of every
 camera at its native resolution, with and without the segmentation ground truth that the
-oracle perception needs. Times are wall-clock medians on this machine; the oracle search is
-the adapter's own (``MujocoRobot.oracle_min_steps``) with the task's success check.
+oracle perception needs. Times are wall-clock medians on this machine ("best" = fastest
+action + fastest capture with ground truth, the figure least disturbed by other load); the
+oracle search is the adapter's own (``MujocoRobot.oracle_min_steps``) with the task's check.
 """
 
 from __future__ import annotations
@@ -63,7 +64,8 @@ def time_steps(name: str, steps: int) -> dict:
         return {"world": name, "cameras": cams, "physics_ms": median_ms(physics),
                 "sim_s": statistics.median(sim_s), "render_ms": median_ms(rgb_only),
                 "truth_ms": median_ms(full) - median_ms(rgb_only),
-                "total_ms": median_ms(physics) + median_ms(full)}
+                "total_ms": median_ms(physics) + median_ms(full),
+                "best_ms": 1000 * (min(physics) + min(full))}
     finally:
         robot.close()
 
@@ -119,12 +121,13 @@ def view_check(robot) -> dict:
 def print_timing(rows: list[dict]) -> None:
     print(f"\nper agent step (median wall time; {os.cpu_count()} CPU(s), "
           f"MUJOCO_GL={os.environ.get('MUJOCO_GL')})")
-    head = f"{'world':<16} {'cameras':<26} {'physics':>9} {'(sim s)':>8} {'render':>8} " \
-           f"{'+truth':>8} {'total':>8}"
+    head = f"{'world':<16} {'cameras':<36} {'physics':>9} {'(sim s)':>8} {'render':>8} " \
+           f"{'+truth':>8} {'total':>8} {'best':>8}"
     print(head)
     for r in rows:
-        print(f"{r['world']:<16} {r['cameras']:<26} {r['physics_ms']:>7.1f}ms {r['sim_s']:>8.2f} "
-              f"{r['render_ms']:>6.1f}ms {r['truth_ms']:>6.1f}ms {r['total_ms']:>6.1f}ms")
+        print(f"{r['world']:<16} {r['cameras']:<36} {r['physics_ms']:>7.1f}ms {r['sim_s']:>8.2f} "
+              f"{r['render_ms']:>6.1f}ms {r['truth_ms']:>6.1f}ms {r['total_ms']:>6.1f}ms "
+              f"{r['best_ms']:>6.1f}ms")
 
 
 def print_oracle(rows: list[dict], depth: int) -> None:

@@ -58,7 +58,7 @@ def test_init_scaffolds_a_valid_profile(tmp_path):
 
 
 def test_demo_runs_to_success(tmp_path):
-    result = invoke("demo", "--out", str(tmp_path), "--no-display")
+    result = invoke("demo", "--quick", "--out", str(tmp_path), "--no-display")
     assert result.exit_code == 0, result.output
     assert "perception is SIMULATED" in result.output
     (run_dir,) = list(tmp_path.iterdir())

@@ -56,3 +56,16 @@ def test_paper_models_and_servers_are_covered():
     mixed = text["mixed"]["models"]
     providers = {m if isinstance(m, str) else m["provider"] for m in mixed.values()}
     assert len({p.split(":")[0] for p in providers}) >= 2
+
+
+def test_the_offline_run_file_validates_and_shares_one_model():
+    from racas.cli.main import builtin_profile_dir
+
+    path = builtin_profile_dir("fake_rover") / "run_local.yaml"
+    assert CliRunner().invoke(cli, ["validate", str(path)]).exit_code == 0
+    models = load_run(path).run.models
+    controller, curator = models.for_role("controller"), models.for_role("curator")
+    assert controller.provider == curator.provider == "local" and models.monitor.provider == "oracle"
+    first, second = (parse(LocalOptions, s.options, path) for s in (controller, curator))
+    assert (first.n_ctx, first.chat_format, first.clip_model_path) == (second.n_ctx, second.chat_format,
+                                                                       second.clip_model_path)

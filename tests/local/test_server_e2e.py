@@ -88,7 +88,7 @@ def run_file(tmp_path: Path, base_url: str, mode: str) -> Path:
 
 
 async def test_a_few_steps_through_the_server(llama_server, tmp_path):
-    cfg = load_run(run_file(tmp_path, llama_server, "json_object"))
+    cfg = load_run(run_file(tmp_path, llama_server, "auto"))  # probes json_schema (HTTP 500), keeps json_object
     cfg = cfg.model_copy(update={"task": cfg.task.model_copy(update={"max_steps": 2})})
     outcome = await run_episode(cfg)
     summary = outcome.summary

@@ -1,5 +1,4 @@
-"""Starts never show the target; the same seed gives the same episode; disturbances matter
-only when enabled; success checks fire exactly at their thresholds."""
+"""Episodes: hidden starts, same seed same episode, disturbances, exact thresholds, oracle."""
 
 from __future__ import annotations
 

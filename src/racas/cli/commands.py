@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+import importlib.util
 import json
 import os
 import sys
@@ -130,11 +131,22 @@ def run(run_file, max_steps, seed, out, controller, monitor, curator, memory_mod
 
 @cli.command()
 @click.option("--out", type=click.Path(file_okay=False), default="runs", show_default=True)
+@click.option("--steps", type=click.IntRange(1), default=6, show_default=True, help="step limit")
+@click.option("--quick", is_flag=True, help="the plumbing demo: the fake robot with scripted models (seconds)")
 @click.option("--no-display", is_flag=True)
-def demo(out, no_display):
-    """The offline demo: the built-in robot, no API key, no network."""
-    cfg = load_run(builtin_profile_dir("fake_rover") / "run.yaml")
-    cfg = _apply_overrides(cfg, None, None, out, {})
+def demo(out, steps, quick, no_display):
+    """The offline demo: the simulated Dingo warehouse, a local LLM, no API key, no network."""
+    if quick:
+        cfg = load_run(builtin_profile_dir("fake_rover") / "run.yaml")
+        cfg = _apply_overrides(cfg, None, None, out, {})
+    else:
+        missing = [m for m in ("mujoco", "llama_cpp") if importlib.util.find_spec(m) is None]
+        if missing:
+            err_console.print(f"[red]error[/]: the demo needs {', '.join(missing)}: "
+                              "pip install -e '.[demo]' (or run `racas demo --quick`)")
+            sys.exit(EXIT_BAD_INPUT)
+        cfg = load_run(builtin_profile_dir("dingo_warehouse") / "run_demo.yaml")
+        cfg = _apply_overrides(cfg, steps, None, out, {})
     sys.exit(run_and_report(cfg, display=not no_display and sys.stdout.isatty()))
 
 

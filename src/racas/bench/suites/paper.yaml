@@ -40,6 +40,22 @@ policies:
     description: "ablation: GPT-4.1-mini, no memory"
     models: {controller: "openai:gpt-4.1-mini", monitor: "openai:gpt-4.1-mini"}
     memory: none
+  local-curated: &local_memory
+    description: "offline ablation: SmolLM2-135M Controller and Curator, oracle perception, curated memory"
+    models:
+      controller: {provider: local, model: smollm2-135m, temperature: 0.2, max_tokens: 64, options: {n_ctx: 4096, seed: 0}}
+      monitor: oracle
+      curator: {provider: local, model: smollm2-135m, temperature: 0.2, max_tokens: 160, options: {n_ctx: 4096, seed: 0}}
+    memory: curated
+    run: {memory.budget_tokens: 300, history_length: 8}
+  local-append:
+    <<: *local_memory
+    description: "offline ablation: SmolLM2-135M, raw step records appended"
+    memory: append
+  local-none:
+    <<: *local_memory
+    description: "offline ablation: SmolLM2-135M, no memory"
+    memory: none
   # Hook for the latency study's fused mode (the action reply also writes the next query):
   # racas-fused: {models: {...as racas...}, memory: curated, run: {fused: true}}
 
@@ -88,7 +104,7 @@ settings:
     file: blackjack42/run.yaml
     label: Blackjack-42 (memory across hands)
     study: memory_curator
-    policies: [curated, append, none, random]
+    policies: [curated, append, none, local-curated, local-append, local-none, random]
     seeds: 30
   memory_growth:
     file: dingo_warehouse/run.yaml

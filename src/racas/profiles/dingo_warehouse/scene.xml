@@ -65,9 +65,9 @@
       <geom class="deco" type="box" size="2 0.03 2" pos="4 -14.98 2" material="door"/>
       <geom class="deco" type="box" size="0.03 0.6 1.1" pos="9.98 10 1.1" material="door"/>
       <geom class="deco" type="box" size="10.2 15.2 0.1" pos="0 0 6.1" material="ceiling"/>
-      <replicate count="4" offset="5 0 0">
-        <replicate count="5" offset="0 6 0">
-          <geom class="deco" type="box" size="0.15 1.2 0.04" pos="-7.5 -12 5.95" material="lamp"/>
+      <replicate count="3" offset="6.5 0 0">
+        <replicate count="4" offset="0 8 0">
+          <geom class="deco" type="box" size="0.15 1.5 0.04" pos="-6.5 -12 5.95" material="lamp"/>
         </replicate>
       </replicate>
     </body>
@@ -93,15 +93,15 @@
           <replicate count="5" offset="0 1.75 0">
             <geom type="box" size="0.04 0.04 1.6" pos="0.46 -3.5 1.6"/>
             <geom type="box" size="0.04 0.04 1.6" pos="-0.46 -3.5 1.6"/>
-            <geom type="box" size="0.46 0.02 0.02" pos="0 -3.5 0.9" material="upright"/>
           </replicate>
+          <!-- few, large geoms: every geom is a draw call, the main rendering cost -->
           <replicate count="3" offset="0 0 1.15">
             <geom type="box" size="0.04 3.5 0.06" pos="0.46 0 0.12" material="beam"/>
             <geom type="box" size="0.04 3.5 0.06" pos="-0.46 0 0.12" material="beam"/>
             <geom type="box" size="0.45 3.5 0.015" pos="0 0 0.19" material="board"/>
-            <replicate count="4" offset="0 1.75 0">
-              <geom type="box" size="0.3 0.35 0.22" pos="0 -3.05 0.43" material="carton"/>
-              <geom type="box" size="0.28 0.25 0.17" pos="0.05 -2.2 0.38" material="carton_dark"/>
+            <replicate count="2" offset="0 3.5 0">
+              <geom type="box" size="0.32 0.5 0.22" pos="0 -2.6 0.43" material="carton"/>
+              <geom type="box" size="0.3 0.45 0.17" pos="0.03 -1.5 0.38" material="carton_dark"/>
             </replicate>
           </replicate>
         </body>

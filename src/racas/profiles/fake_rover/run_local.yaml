@@ -4,8 +4,8 @@
 #   pip install 'racas[local]'
 #   racas run src/racas/profiles/fake_rover/run_local.yaml
 # Both roles share one loaded model (same model, n_ctx and chat handler). Replies to the action
-# prompt are grammar-constrained to the action schema; see docs/local-models.md for what this
-# small model achieves (measured against the random policy).
+# prompt are grammar-constrained to the action schema. docs/local-models.md has what this small
+# model achieves against the random policy (measured: 0/10, it drives straight ahead) and how fast.
 profile: .
 task: task.yaml
 seed: 0
@@ -14,7 +14,7 @@ models:
     provider: local
     model: smollm2-135m
     temperature: 0.2
-    max_tokens: 64          # the visual query and the JSON action; strings are capped to fit
+    max_tokens: 64          # the visual query; a grammar-constrained action gets what it needs
     options:
       n_ctx: 4096
       seed: 0
