@@ -46,9 +46,7 @@ def builtin_profile_dir(name: str) -> Path:
     return Path(str(files("racas").joinpath("profiles", name)))
 
 
-from racas.cli import commands  # noqa: E402,F401  (registers the subcommands)
-from racas.cli import bench  # noqa: E402,F401
-from racas.cli import doctor  # noqa: E402,F401  (registers `racas doctor`)
+from racas.cli import bench, commands, doctor  # noqa: E402,F401  (each registers its subcommands)
 
 
 def main() -> None:
