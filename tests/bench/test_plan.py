@@ -84,3 +84,11 @@ def test_command_line_caps_and_models_come_last(suite_file):
     episodes, _ = expand(suite, suite_file, Selection(max_steps=3, models=choice))
     assert {e.task["max_steps"] for e in episodes} == {3}
     assert all(e.run["models.controller"] == {"provider": "oracle"} for e in episodes if e.kind == "racas")
+
+
+def test_a_folder_named_like_a_builtin_suite_does_not_shadow_it(tmp_path, monkeypatch):
+    from racas.bench.suite import SUITES_DIR, suite_path
+
+    (tmp_path / "paper").mkdir()
+    monkeypatch.chdir(tmp_path)
+    assert suite_path("paper") == SUITES_DIR / "paper.yaml"

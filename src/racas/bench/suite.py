@@ -125,7 +125,7 @@ def builtin_suites() -> list[str]:
 def suite_path(name_or_path: str) -> Path:
     """A built-in suite name (``paper``, ``smoke``) or a path to a suite file."""
     path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml", ".json") or path.exists():
+    if path.suffix in (".yaml", ".yml", ".json") or path.is_file():  # a folder named "paper" is not a suite
         if not path.is_file():
             raise ConfigError(str(path), ["suite file not found"])
         return path
