@@ -65,14 +65,20 @@ def steps_distribution(results: list[EpisodeResult], labels: dict[str, str], pat
     return path
 
 
+def _stacked_panels(groups: dict) -> tuple:
+    """One full-width panel per setting, stacked; returns the figure and (axis, group) pairs."""
+    fig = _figure(6.0, 3.6 * len(groups))
+    axes = fig.subplots(len(groups), 1, squeeze=False)[:, 0]
+    return fig, zip(axes, groups.items(), strict=True)
+
+
 def blackjack_cumulative(results: list[EpisodeResult], labels: dict[str, str], path: Path) -> Path | None:
     """The appendix figure: cumulative average score across hands, per policy (memory persists)."""
     groups = _group(results, "memory_curator")
     if not groups:
         return None
-    fig = _figure(6.0, 3.6 * len(groups))
-    axes = fig.subplots(len(groups), 1, squeeze=False)[:, 0]
-    for ax, (setting, by_policy) in zip(axes, groups.items(), strict=True):
+    fig, panels = _stacked_panels(groups)
+    for ax, (setting, by_policy) in panels:
         names = list(by_policy)
         for name in names:
             hands = sorted(by_policy[name], key=lambda e: e.index)
@@ -95,9 +101,8 @@ def memory_tokens(results: list[EpisodeResult], labels: dict[str, str], path: Pa
     groups = _group(results, "memory_growth")
     if not groups:
         return None
-    fig = _figure(6.0, 3.6 * len(groups))
-    axes = fig.subplots(len(groups), 1, squeeze=False)[:, 0]
-    for ax, (setting, by_policy) in zip(axes, groups.items(), strict=True):
+    fig, panels = _stacked_panels(groups)
+    for ax, (setting, by_policy) in panels:
         names = list(by_policy)
         for name in names:
             curve = mean_curve([[sum(s.values()) for s in e.step_tokens] for e in by_policy[name]])
