@@ -69,7 +69,8 @@ def main() -> None:
     args = parser.parse_args()
     print(f"L = {args.latency:g} s per model call, E = {args.execute:g} s per execution, {args.steps} steps")
     print("fused: the action reply also writes the next query (the first step still makes a query call)")
-    print(f"{'cameras':>7} | {'sequential':>10} | {'racas':>8} | {'fused':>8} | {'speed-up':>8} | expected seq/racas/fused")
+    header = f"{'cameras':>7} | {'sequential':>10} | {'racas':>8} | {'fused':>8} | {'speed-up':>8}"
+    print(header + " | expected seq/racas/fused")
     for cameras in (1, 3, 4):
         seq, con, fus = (asyncio.run(mean_step(cameras, args.latency, args.execute, mode, args.steps))
                          for mode in MODES)
