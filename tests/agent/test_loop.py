@@ -271,3 +271,13 @@ async def test_self_consistency_asks_n_times_and_merges(tmp_path):
     assert {o["answer"] for o in step["observations"]} == {"Ball on the left."}
     merge_prompt = next(c for c in controller.calls if "consolidated" in c[-1].text)[-1].text
     assert "Answer 1:\nball left" in merge_prompt and "Answer 3:\nnothing" in merge_prompt
+
+
+async def test_summary_counts_every_call_once(tmp_path):
+    cfg = config(tmp_path, task={"max_steps": 2}, run={"memory": {"mode": "curated"}})
+    outcome = await run(cfg)
+    steps = read_steps(outcome, cfg)
+    in_steps = sum(len(s["calls"]) for s in steps)
+    assert in_steps == 2 * 4  # query, action, one monitor, one curator update per step
+    assert outcome.summary.totals["all"].calls == in_steps + 1  # + the final memory update
+    assert outcome.summary.totals["curator"].calls == 3

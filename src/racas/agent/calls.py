@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import asyncio
 import time
 from typing import Any
 
@@ -15,10 +14,9 @@ from racas.models.pricing import estimate_cost
 class CallLog:
     """Collects the CallRecords of one step; ``call`` is the only way roles reach a model."""
 
-    def __init__(self, prices: dict[str, Price] | None = None, deadline_s: float | None = None):
+    def __init__(self, prices: dict[str, Price] | None = None):
         self.prices = prices or {}
-        self.deadline_s = deadline_s
-        self.records: list[CallRecord] = []
+        self.records: list[CallRecord] = []  # calls not yet attached to a written step
         self.step_started = time.perf_counter()
 
     def new_step(self) -> list[CallRecord]:
@@ -38,8 +36,7 @@ class CallLog:
         camera: str | None = None,
     ) -> ModelReply:
         started = time.perf_counter() - self.step_started
-        coro = provider.complete(messages, schema=schema, schema_name="action")
-        reply = await (asyncio.wait_for(coro, self.deadline_s) if self.deadline_s else coro)
+        reply = await provider.complete(messages, schema=schema, schema_name="action")
         self.records.append(CallRecord(
             role=role, purpose=purpose, model=reply.model or provider.spec.label, camera=camera,
             prompt_tokens=reply.usage.prompt_tokens,

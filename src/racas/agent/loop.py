@@ -36,7 +36,7 @@ class Episode:
         self.listener = listener or EpisodeListener()
         run, profile = config.run, config.profile
         self.actions = list(profile.actions) + ([TASK_COMPLETE] if config.task.allow_task_complete else [])
-        self.calls = CallLog(run.prices, deadline_s=None)
+        self.calls = CallLog(run.prices)
         prompts = Prompts(profile.prompt_overrides)
         self.controller = Controller(providers["controller"], profile, config.task, self.actions,
                                      prompts, self.calls, profile.safe_action, fused=run.fused)
@@ -105,7 +105,7 @@ class Episode:
         await self._act(record, action)
         record.success = self._check_success()
         record.memory, record.memory_tokens = self.memory.text, self.memory.tokens
-        record.calls, record.latency_s = list(self.calls.records), round(time.perf_counter() - t0, 4)
+        record.calls, record.latency_s = self.calls.new_step(), round(time.perf_counter() - t0, 4)
         self.recorder.write_step(record)
         self._pending = None
         self.records.append(record)
@@ -127,7 +127,7 @@ class Episode:
         if record is None:
             return
         record.fault, record.memory, record.memory_tokens = fault, self.memory.text, self.memory.tokens
-        record.calls = list(self.calls.records)
+        record.calls = list(self.calls.records)  # still counted in the summary: that step is not in self.records
         self.recorder.write_step(record)
 
     async def _decide(self, ctx: StepContext, frames, record: StepRecord):

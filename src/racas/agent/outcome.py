@@ -77,9 +77,9 @@ def totals(calls: list[CallRecord]) -> dict[str, RoleTotals]:
 
 
 def summarise(cfg: RunConfig, run_id: str, outcome: Outcome, records: list[StepRecord],
-              final_calls: list[CallRecord], simulated: bool) -> RunSummary:
-    calls = [c for r in records for c in r.calls]
-    calls += [c for c in final_calls if all(c is not x for x in calls)]
+              unattached_calls: list[CallRecord], simulated: bool) -> RunSummary:
+    """``unattached_calls``: calls made after the last written step (the final memory update)."""
+    calls = [c for r in records for c in r.calls] + unattached_calls
     models = {role: cfg.run.models.for_role(role).label for role in ROLES}
     if cfg.run.policy == "random":
         models = {role: "random policy (no model)" for role in ROLES}
