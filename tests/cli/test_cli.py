@@ -128,3 +128,14 @@ def test_racas_stop_halts_a_running_episode(tmp_path, monkeypatch):
     assert json.loads((run_dir / "summary.json").read_text())["stop_reason"] == "interrupted"
     assert not list((tmp_path / "state").iterdir())  # the run unregistered itself
     assert "no racas run is active" in invoke("stop").output
+
+
+def test_approve_sends_nothing_without_yes(tmp_path):
+    run = write_run(tmp_path, {"controller": "scripted", "monitor": "oracle"}, task={"max_steps": 2})
+    result = CliRunner().invoke(cli, ["run", str(run), "--approve", "--out", str(tmp_path / "o")],
+                                input="n\nno\n", catch_exceptions=False)
+    assert result.exit_code == 1, result.output
+    assert "would send" in result.output and "Send this action?" in result.output
+    (run_dir,) = list((tmp_path / "o").iterdir())
+    steps = [json.loads(line) for line in (run_dir / "steps.jsonl").read_text().splitlines()]
+    assert [s["result"]["error"] for s in steps] == ["refused by the operator"] * 2

@@ -29,10 +29,10 @@ class Episode:
 
     def __init__(self, config: RunConfig, adapter: RobotAdapter,
                  providers: dict[str, ModelProvider], recorder: RunRecorder,
-                 listener: EpisodeListener | None = None, gate: ActionGate | None = None):
+                 listener: EpisodeListener | None = None, gate_io: dict | None = None):
         self.cfg, self.adapter, self.recorder = config, adapter, recorder
         mode = "dry_run" if config.run.dry_run else "approve" if config.run.approve else "execute"
-        self.gate = gate or ActionGate(adapter, mode)
+        self.gate = ActionGate(adapter, mode, **(gate_io or {}))  # gate_io: the CLI's ask/echo
         self.listener = listener or EpisodeListener()
         run, profile = config.run, config.profile
         self.actions = list(profile.actions) + ([TASK_COMPLETE] if config.task.allow_task_complete else [])

@@ -50,10 +50,7 @@ async def run_episode(cfg: RunConfig, listener: EpisodeListener | None = None,
         except (RacasError, OSError) as exc:
             adapter.stop()
             return _setup_fault(cfg, recorder, exc, listener)
-        episode = Episode(cfg, adapter, providers, recorder, listener)
-        for key, fn in (gate_io or {}).items():  # the CLI's prompt/print for approval mode
-            setattr(episode.gate, key, fn)
-        return await episode.run()
+        return await Episode(cfg, adapter, providers, recorder, listener, gate_io).run()
     finally:
         adapter.stop()
         adapter.close()
